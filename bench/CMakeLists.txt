@@ -3,7 +3,7 @@
 # measured in the same run.
 find_package(benchmark CONFIG REQUIRED)
 
-add_library(hydrofrac_bench_support STATIC roofline.cpp)
+add_library(hydrofrac_bench_support STATIC roofline.cpp resident_memory.cpp)
 target_include_directories(hydrofrac_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hydrofrac_bench_support PUBLIC hydrofrac::kernels benchmark::benchmark)
 

@@ -8,9 +8,9 @@
 //     fx, fy written (16 B), inc.first (4 B), 6 incidences x (bond 4 + other 4 + sign 1) = 54 B,
 //     3 bonds x (rest 8 + k 8 + broken 1) = 51 B                                 -> 165 B.
 //   bond_forces + gather_bond_forces (two passes), per particle:
-//     pass 1, 3 bonds x (i 4 + j 4 + rest 8 + k 8 + broken 1 + tension/bfx/bfy written 24) = 147 B;
-//     pass 2, first 4 + 6 x (bond 4 + sign 1) + 3 bonds x bfx/bfy 16 + x, y, radius, fext 40
-//     + fx, fy written 16 = 138 B                                                -> 285 B.
+//     pass 1, 3 bonds x (i 4 + j 4 + rest 8 + k 8 + broken 1 + scale written 8) = 99 B;
+//     pass 2, first 4 + 6 x (bond 4 + other 4) + 3 bonds x scale 8 + x, y, radius, fext 40
+//     + fx, fy written 16 = 132 B                                                -> 231 B.
 //   sor sweep (all colours), per particle: lattice_forces' 165 B + flags 1 + x, y written 16
 //                                                                                 -> 182 B.
 //   cg iteration, per particle: 2 force passes (2 x 165 B) + 2 line moves (2 x 48 B: x, y, dx,
@@ -74,13 +74,13 @@ void BM_bond_forces_two_pass(benchmark::State& state) {
   const auto p = r.lattice.particles.view();
   const auto b = r.lattice.bonds.view();
   const auto inc = r.lattice.bonds.incidence();
-  std::vector<real> t(b.n), bx(b.n), by(b.n);
+  std::vector<real> scale(b.n);
   for (auto _ : state) {
-    bond_forces(Threads{}, p, b, t.data(), bx.data(), by.data());
-    gather_bond_forces(Threads{}, p, inc, bx.data(), by.data(), Walls{}, BodyForce{});
+    bond_forces(Threads{}, p, b, scale.data());
+    gather_bond_forces(Threads{}, p, inc, scale.data(), Walls{}, BodyForce{});
     benchmark::ClobberMemory();
   }
-  hfbench::report_bandwidth(state, p.n, 285.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, 231.0, probe_size(p.n), threads);
 }
 BENCHMARK(BM_bond_forces_two_pass)
     ->ArgNames({"nx", "threads"})

@@ -83,15 +83,11 @@ Mechanics::Mechanics(ParticleStore& particles, BondStore& bonds, const Mechanics
   mean_rest_ = bonds.size() > 0 ? rest_sum / bonds.size() : 2 * particles.radius[0];
   if (kmax == 0) kmax = 1;
   kmax_ = kmax;
-  colouring_ = colour_bond_graph(bonds, n);
   zx_.assign(n, 0);
   zy_.assign(n, 0);
   dx_.assign(n, 0);
   dy_.assign(n, 0);
-  ratio_.assign(static_cast<std::size_t>(bonds.size()), 0);
-  tension_.assign(static_cast<std::size_t>(bonds.size()), 0);
-  bfx_.assign(static_cast<std::size_t>(bonds.size()), 0);
-  bfy_.assign(static_cast<std::size_t>(bonds.size()), 0);
+  bond_scratch_.assign(static_cast<std::size_t>(bonds.size()), 0);
   set_params(params);
 }
 
@@ -301,8 +297,12 @@ RelaxParams Mechanics::relax_params() const {
 }
 
 RelaxScratch Mechanics::relax_scratch() {
-  return {zx_.data(), zy_.data(), dx_.data(), dy_.data(),
-          tension_.data(), bfx_.data(), bfy_.data()};
+  return {zx_.data(), zy_.data(), dx_.data(), dy_.data(), bond_scratch_.data()};
+}
+
+const Colouring& Mechanics::colouring() {
+  if (colouring_.colour.empty() && p_->size() > 0) colouring_ = colour_bond_graph(*b_, p_->size());
+  return colouring_;
 }
 
 namespace {
@@ -322,7 +322,8 @@ RelaxReport to_report(const RelaxResult& x, RelaxScheme scheme) {
 
 // Both schemes are the kernel-level drivers of hydrofrac/kernels/relax.hpp on the stores' views.
 RelaxReport Mechanics::relax_sor() {
-  const ColouringView col{colouring_.members.data(), colouring_.first.data(), colouring_.colours};
+  const Colouring& c = colouring();
+  const ColouringView col{c.members.data(), c.first.data(), c.colours};
   return to_report(hf::relax_sor(space(), p_->view(), b_->view(), b_->incidence(), walls(),
                                  body_force(), col, relax_params(), relax_scratch()),
                    RelaxScheme::sor);
@@ -335,8 +336,8 @@ RelaxReport Mechanics::relax_cg() {
 }
 
 const std::vector<real>& Mechanics::strength_ratios() {
-  bond_strength_ratio(space(), p_->view(), b_->view(), ratio_.data());
-  return ratio_;
+  bond_strength_ratio(space(), p_->view(), b_->view(), bond_scratch_.data());
+  return bond_scratch_;
 }
 
 void Mechanics::count_breaks(index_t e, index_t step, index_t round, real ratio, BreakReport& r) {
@@ -415,6 +416,10 @@ void Mechanics::compute_stress(StressField& out) const {
   out.angle.resize(n);
   particle_stress(space(), p_->view(), b_->view(), b_->incidence(), walls(), area_, out.view());
   stress_invariants(space(), out.view(), out.mean.data(), out.differential.data(), out.angle.data());
+}
+
+StressMeans<real> Mechanics::stress_sums() const {
+  return stress_invariant_sums(space(), p_->view(), b_->view(), b_->incidence(), walls(), area_);
 }
 
 real Mechanics::wall_force(WallSide side) const {

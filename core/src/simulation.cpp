@@ -300,13 +300,19 @@ StepRecord Simulation::step() {
       br.converged = br.last.converged;
       iters = br.last.iterations, evals = br.last.force_evaluations;
     }
-    if (!br.converged)
+    if (!br.converged) {
+      // In the unstable regime of the staggered coupling the pressure surge can tear the
+      // lattice apart before the pressure check sees it: name that cause too.
+      const real tau = grid_ ? coupling_strength() : 0;
       throw SimulationError("step " + std::to_string(step_ + 1) +
                             ": relaxation did not converge within " +
                             std::to_string(scene_.relaxation.max_iterations) +
                             " iterations (residual max|F|/(k a) = " +
                             fmt("%.3g", br.last.residual) + ", tolerance " +
-                            fmt("%.3g", scene_.relaxation.tolerance) + ")");
+                            fmt("%.3g", scene_.relaxation.tolerance) + ")" +
+                            (tau > 1 ? "; the scene is unstable: " + coupling_instability_note()
+                                     : std::string()));
+    }
   }
   ++step_;
   time_ += dt;
@@ -331,15 +337,12 @@ StepRecord Simulation::diagnostics(const BreakReport& br, index_t iters, index_t
   r.relax_residual = br.last.residual;
   r.relax_displacement = br.last.last_displacement;
   r.relax_converged = br.converged;
-  const StressField& s = stress();
+  const StressMeans<real> sums = mechanics_->stress_sums();
   const auto& p = lattice_.particles;
-  real sm = 0, sd = 0, fx = 0, fy = 0;
-  for (index_t q = 0; q < p.size(); ++q) {
-    sm += s.mean[q], sd += s.differential[q];
-    fx += p.fext_x[q], fy += p.fext_y[q];
-  }
-  r.mean_stress = sm / p.size();
-  r.differential_stress = sd / p.size();
+  real fx = 0, fy = 0;
+  for (index_t q = 0; q < p.size(); ++q) fx += p.fext_x[q], fy += p.fext_y[q];
+  r.mean_stress = sums.mean / p.size();
+  r.differential_stress = sums.differential / p.size();
   r.seepage_fx = fx;
   r.seepage_fy = fy;
   if (solver_ && !solver_->sources().held.empty())
@@ -347,9 +350,10 @@ StepRecord Simulation::diagnostics(const BreakReport& br, index_t iters, index_t
   return r;
 }
 
-const StressField& Simulation::stress() {
-  mechanics_->compute_stress(stress_);
-  return stress_;
+StressField Simulation::stress() const {
+  StressField s;
+  mechanics_->compute_stress(s);
+  return s;
 }
 
 std::pair<real, real> Simulation::source_position() const {
@@ -385,6 +389,14 @@ real Simulation::coupling_strength() const {
   return 1 / (phi * scene_.fluid.beta * bulk);
 }
 
+std::string Simulation::coupling_instability_note() const {
+  return "the explicit coupling of the undrained source term -(1+beta P) div u_s "
+         "is unstable when 1/(phi beta) is large against the lattice's drained bulk "
+         "modulus (here 1/(phi beta K) = " + fmt("%.3g", coupling_strength()) +
+         "; the staggered step is stable below about 1, and a broken lattice has K -> 0). "
+         "Use a higher porosity, a more compressible fluid or a stiffer rock";
+}
+
 void Simulation::check_state() const {
   const std::string at = " at step " + std::to_string(step_);
   if (grid_) {
@@ -402,11 +414,7 @@ void Simulation::check_state() const {
         throw SimulationError(
             "pore pressure P = " + fmt("%.3g", g.P[o]) + " Pa at " + node(o) + at +
             " is more than 10x the largest imposed pressure or strength (" + fmt("%.3g", scale) +
-            " Pa): the explicit coupling of the undrained source term -(1+beta P) div u_s "
-            "is unstable when 1/(phi beta) is large against the lattice's drained bulk "
-            "modulus (here 1/(phi beta K) = " + fmt("%.3g", coupling_strength()) +
-            "; the staggered step is stable below about 1, and a broken lattice has K -> 0). "
-            "Use a higher porosity, a more compressible fluid or a stiffer rock");
+            " Pa): " + coupling_instability_note());
     }
   }
   const auto& p = lattice_.particles;

@@ -108,9 +108,9 @@ TEST(LatticeForces, MatchSerialReferenceAndAreThreadIndependent) {
     }
     // two-pass form (per-bond pass + CSR gather) agrees with the fused gather to rounding
     // (FMA contraction differs between the two forms), and is itself thread-independent
-    std::vector<real> t(L.bonds.size()), bx(L.bonds.size()), by(L.bonds.size());
-    bond_forces(Threads{0}, p, L.bonds.view(), t.data(), bx.data(), by.data());
-    gather_bond_forces(Threads{0}, p, L.bonds.incidence(), bx.data(), by.data(), w, g);
+    std::vector<real> scale(L.bonds.size());
+    bond_forces(Threads{0}, p, L.bonds.view(), scale.data());
+    gather_bond_forces(Threads{0}, p, L.bonds.incidence(), scale.data(), w, g);
     std::vector<real> tx = L.particles.fx, ty = L.particles.fy;
     for (index_t q = 0; q < p.n; ++q) {
       ASSERT_NEAR(tx[q], sx[q], 1e-14 * (1 + std::fabs(sx[q]))) << "two-pass " << q;

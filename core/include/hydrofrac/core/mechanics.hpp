@@ -128,7 +128,8 @@ class Mechanics {
   void set_params(const MechanicsParams& params);  // validated
   real force_scale() const { return force_scale_; }
   real wall_stiffness() const { return wall_k_; }
-  const Colouring& colouring() const { return colouring_; }
+  // The bond-graph colouring of sor, built on first use (cg runs never allocate it).
+  const Colouring& colouring();
   Walls walls() const;
   BodyForce body_force() const;
 
@@ -166,7 +167,8 @@ class Mechanics {
   // relax, break (single: the most over-stressed spring, batch: all over strength), relax,
   // repeat until no intact spring is over strength. Events carry `step`.
   BreakReport break_and_relax(index_t step);
-  // Tension / strength of every bond (0 for broken ones).
+  // Tension / strength of every bond (0 for broken ones). The array is the relaxation's
+  // per-bond scratch: valid until the next relax / compute_forces.
   const std::vector<real>& strength_ratios();
 
   // Energies [J/m]: springs + contacts, walls.
@@ -174,6 +176,8 @@ class Mechanics {
   real wall_energy() const;
   // Virial stress of every particle and its invariants (positive extensional).
   void compute_stress(StressField& out) const;
+  // Sums over particles of the mean and differential stress [Pa], without the field.
+  StressMeans<real> stress_sums() const;
   real particle_area() const { return area_; }
   // Total normal force the wall exerts on the lattice [N/m] (>= 0, pushing inward).
   real wall_force(WallSide side) const;
@@ -189,7 +193,7 @@ class Mechanics {
   RelaxReport relax_sor();
   RelaxReport relax_cg();
   RelaxParams relax_params() const;  // the kernel drivers' parameters from params_
-  RelaxScratch relax_scratch();      // views of zx_ .. bfy_
+  RelaxScratch relax_scratch();      // views of zx_ .. dy_ and bond_scratch_
   void count_breaks(index_t bond, index_t step, index_t round, real ratio, BreakReport& r);
 
   ParticleStore* p_;
@@ -199,8 +203,10 @@ class Mechanics {
   StrengthRng rng_;
   real kmax_ = 1, force_scale_ = 1, wall_k_ = 1, area_ = 1, box_width_ = 1, mean_rest_ = 1;
   real time_ = 0, box_area_ = 0;
-  std::vector<real> zx_, zy_, dx_, dy_, ratio_;
-  std::vector<real> tension_, bfx_, bfy_;  // per-bond scratch of the two-pass force
+  std::vector<real> zx_, zy_, dx_, dy_;  // CG vectors
+  // One value per bond, shared: tension / length in the two-pass force, then the strength
+  // ratios of the breaking rule (which are read before the next relaxation).
+  std::vector<real> bond_scratch_;
 };
 
 const char* to_string(RelaxScheme s);

@@ -87,7 +87,7 @@ class Simulation {
   const std::vector<real>& x_ref() const { return x_ref_; }
   const std::vector<real>& y_ref() const { return y_ref_; }
   // Per-particle virial stress of the current state (computed on demand).
-  const StressField& stress();
+  StressField stress() const;  // computed on demand (output only: 6 values per particle)
   // Breaking events of the whole run, in order (time filled in).
   struct Event {
     BreakEvent event;
@@ -107,6 +107,7 @@ class Simulation {
   void save(io::CheckpointWriter& w) const;
   void restore(const io::CheckpointReader& r);
 
+  std::string coupling_instability_note() const;  // the cause, for diagnoses
   // Checks every field for NaN/Inf and every particle for leaving the box (a margin of a
   // few lattice spacings); throws SimulationError with the diagnosis.
   void check_state() const;
@@ -131,7 +132,6 @@ class Simulation {
   std::optional<PressureGrid> grid_;
   std::unique_ptr<GridCoupling> coupling_;
   std::unique_ptr<PressureSolver> solver_;
-  StressField stress_;
   std::vector<real> x_ref_, y_ref_;
   std::vector<real> prev_porosity_, prev_permeability_;  // last deposit (extrapolated coefficients)
   std::vector<Event> events_;

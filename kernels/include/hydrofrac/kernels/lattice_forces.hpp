@@ -109,35 +109,37 @@ void lattice_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView i
   });
 }
 
-// Per-bond pass of the two-pass form: tension[e] (> 0 in tension, repulsion of broken
-// pairs included), and the unit direction i -> j times tension into (bfx, bfy) = force on end i.
+// Per-bond pass of the two-pass form: scale[e] = tension / length [N/m^2] (> 0 in tension,
+// repulsion of broken pairs included; 0 for coincident ends), so that the force on either
+// end is scale[e] times the vector to the other end. One value per bond: the costly square
+// root is taken once per bond, and the gather rebuilds the direction from cached positions.
 template <class Space, class T>
-void bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, T* tension, T* bfx, T* bfy) {
+void bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, T* scale) {
   parallel_for(s, b.n, [=](index_t e) {
     const index_t i = b.i[e], j = b.j[e];
     const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     const T len = std::sqrt(dx * dx + dy * dy);
     const T f = bond_tension(len, b.rest[e], b.k[e], b.broken[e] != 0);
-    const T sc = len > T(0) ? f / len : T(0);
-    tension[e] = f;
-    bfx[e] = sc * dx;
-    bfy[e] = sc * dy;
+    scale[e] = len > T(0) ? f / len : T(0);
   });
 }
 
-// Second pass: p.fx, p.fy <- sum over the particle's bonds (fixed CSR order) of the bond
-// forces of bond_forces, + walls + body force + external force.
+// Second pass: p.fx, p.fy <- sum over the particle's bonds (fixed CSR order) of
+// scale[e] (x_other - x_q), + walls + body force + external force. The two ends of a bond
+// get exactly opposite forces (the difference of positions is antisymmetric).
 template <class Space, class T>
-void gather_bond_forces(Space s, ParticleViewT<T> p, IncidenceView inc, const T* bfx,
-                        const T* bfy, WallsT<T> w, BodyForceT<T> g) {
+void gather_bond_forces(Space s, ParticleViewT<T> p, IncidenceView inc, const T* scale,
+                        WallsT<T> w, BodyForceT<T> g) {
   parallel_for(s, p.n, [=](index_t q) {
     T fx = 0, fy = 0, kx = 0, ky = 0;
+    const T xq = p.x[q], yq = p.y[q];
     for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-      const T sg = T(inc.sign[c]);
-      fx += sg * bfx[inc.bond[c]];
-      fy += sg * bfy[inc.bond[c]];
+      const T sc = scale[inc.bond[c]];
+      const index_t o = inc.other[c];
+      fx += sc * (p.x[o] - xq);
+      fy += sc * (p.y[o] - yq);
     }
-    add_wall_force(w, p.x[q], p.y[q], p.radius[q], fx, fy, kx, ky);
+    add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
     fx += g.fx;
     fy += g.fy;
     if (p.fext_x) fx += p.fext_x[q];

@@ -35,38 +35,75 @@ inline PrincipalStress<T> principal_stress(T sxx, T syy, T sxy) {
   return {m + rad, m - rad, m, T(2) * rad, ang};
 }
 
+// Virial stress of particle q times its area (sum of 1/2 (x_o - x_q) (x) f and the wall
+// contacts): {sxx, syy, sxy} * A_i [N/m * m].
+template <class T>
+struct StressSum {
+  T xx, yy, xy;
+};
+template <class T>
+inline StressSum<T> particle_stress_sum(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                                        WallsT<T> w, index_t q) {
+  T sxx = 0, syy = 0, sxy = 0;
+  const T xq = p.x[q], yq = p.y[q];
+  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
+    const index_t e = inc.bond[c], o = inc.other[c];
+    const T dx = p.x[o] - xq, dy = p.y[o] - yq;
+    const T len = std::sqrt(dx * dx + dy * dy);
+    const T f = bond_tension(len, b.rest[e], b.k[e], b.broken[e] != 0);
+    if (len > T(0)) {
+      const T sc = T(0.5) * f / len;  // 1/2 (x_o - x_q) (x) f, f = (f/len)(dx, dy)
+      sxx += sc * dx * dx;
+      syy += sc * dy * dy;
+      sxy += sc * dx * dy;
+    }
+  }
+  // Walls: contact point at r n (n the outward normal), force f along -n.
+  T fx = 0, fy = 0, kx = 0, ky = 0;
+  add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
+  const T r = p.radius[q];
+  const T lx = fx > T(0) ? -r : (fx < T(0) ? r : T(0));
+  const T ly = fy > T(0) ? -r : (fy < T(0) ? r : T(0));
+  return {sxx + lx * fx, syy + ly * fy, sxy};
+}
+
 // sigma of every particle into out (area = A_i, the same for all particles, [m^2 per m]).
 template <class Space, class T>
 void particle_stress(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
                      T area, StressViewT<T> out) {
   const T inv_area = T(1) / area;
   parallel_for(s, p.n, [=](index_t q) {
-    T sxx = 0, syy = 0, sxy = 0;
-    const T xq = p.x[q], yq = p.y[q];
-    for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-      const index_t e = inc.bond[c], o = inc.other[c];
-      const T dx = p.x[o] - xq, dy = p.y[o] - yq;
-      const T len = std::sqrt(dx * dx + dy * dy);
-      const T f = bond_tension(len, b.rest[e], b.k[e], b.broken[e] != 0);
-      if (len > T(0)) {
-        const T sc = T(0.5) * f / len;  // 1/2 (x_o - x_q) (x) f, f = (f/len)(dx, dy)
-        sxx += sc * dx * dx;
-        syy += sc * dy * dy;
-        sxy += sc * dx * dy;
-      }
-    }
-    // Walls: contact point at r n (n the outward normal), force f along -n.
-    T fx = 0, fy = 0, kx = 0, ky = 0;
-    add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
-    const T r = p.radius[q];
-    const T lx = fx > T(0) ? -r : (fx < T(0) ? r : T(0));
-    const T ly = fy > T(0) ? -r : (fy < T(0) ? r : T(0));
-    sxx += lx * fx;
-    syy += ly * fy;
-    out.sxx[q] = sxx * inv_area;
-    out.syy[q] = syy * inv_area;
-    out.sxy[q] = sxy * inv_area;
+    const StressSum<T> t = particle_stress_sum(p, b, inc, w, q);
+    out.sxx[q] = t.xx * inv_area;
+    out.syy[q] = t.yy * inv_area;
+    out.sxy[q] = t.xy * inv_area;
   });
+}
+
+// Sums over all particles of the mean stress (s1 + s2)/2 and the differential stress
+// s1 - s2 [Pa], without storing the field (deterministic reduction).
+template <class T>
+struct StressMeans {
+  T mean = 0, differential = 0;
+};
+template <class Space, class T>
+StressMeans<T> stress_invariant_sums(Space s, ParticleViewT<T> p, BondViewT<T> b,
+                                     IncidenceView inc, WallsT<T> w, T area) {
+  const T inv_area = T(1) / area;
+  struct Plus {
+    StressMeans<T> operator()(StressMeans<T> a, StressMeans<T> c) const {
+      return {a.mean + c.mean, a.differential + c.differential};
+    }
+  };
+  return parallel_reduce(
+      s, p.n,
+      [=](index_t q) {
+        const StressSum<T> t = particle_stress_sum(p, b, inc, w, q);
+        const PrincipalStress<T> ps =
+            principal_stress(t.xx * inv_area, t.yy * inv_area, t.xy * inv_area);
+        return StressMeans<T>{ps.mean, ps.differential};
+      },
+      StressMeans<T>{}, Plus{});
 }
 
 // Per-particle mean stress (s1 + s2)/2, differential stress s1 - s2 and s1 angle [rad].

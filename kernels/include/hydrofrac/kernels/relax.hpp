@@ -53,25 +53,25 @@ struct RelaxResultT {
 };
 using RelaxResult = RelaxResultT<real>;
 
-// Caller-owned scratch: 4 particle-sized arrays (CG vectors) and 3 bond-sized arrays
-// (per-bond tension and force of the two-pass force evaluation).
+// Caller-owned scratch: 4 particle-sized arrays (CG vectors) and one bond-sized array
+// (the per-bond tension / length of the two-pass force evaluation).
 template <class T>
 struct RelaxScratchT {
   T* zx = nullptr; T* zy = nullptr; T* dx = nullptr; T* dy = nullptr;  // n_particles each
-  T* tension = nullptr; T* bfx = nullptr; T* bfy = nullptr;              // n_bonds each
+  T* bond_scale = nullptr;                                               // n_bonds
 };
 using RelaxScratch = RelaxScratchT<real>;
 
 // Values of scratch relax_cg / relax_sor need.
 constexpr std::ptrdiff_t relax_scratch_size(index_t n_particles, index_t n_bonds) {
-  return std::ptrdiff_t(4) * n_particles + std::ptrdiff_t(3) * n_bonds;
+  return std::ptrdiff_t(4) * n_particles + std::ptrdiff_t(n_bonds);
 }
 // Carves one block of relax_scratch_size(n_particles, n_bonds) values into the arrays.
 template <class T>
 constexpr RelaxScratchT<T> relax_scratch(T* block, index_t n_particles, index_t n_bonds) {
-  const std::ptrdiff_t n = n_particles, m = n_bonds;
-  return {block, block + n, block + 2 * n, block + 3 * n,
-          block + 4 * n, block + 4 * n + m, block + 4 * n + 2 * m};
+  (void)n_bonds;
+  const std::ptrdiff_t n = n_particles;
+  return {block, block + n, block + 2 * n, block + 3 * n, block + 4 * n};
 }
 
 // A colouring of the bond graph for sor: members[first[c] .. first[c+1]) are the particles
@@ -87,8 +87,8 @@ struct ColouringView {
 template <class Space, class T>
 T net_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
              BodyForceT<T> g, RelaxScratchT<T> scratch) {
-  bond_forces(s, p, b, scratch.tension, scratch.bfx, scratch.bfy);
-  gather_bond_forces(s, p, inc, scratch.bfx, scratch.bfy, w, g);
+  bond_forces(s, p, b, scratch.bond_scale);
+  gather_bond_forces(s, p, inc, scratch.bond_scale, w, g);
   return max_free_force(s, p);
 }
 
@@ -182,7 +182,7 @@ RelaxResultT<T> relax_cg(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidence
 
 // The original scheme: Gauss-Seidel sweeps over the colour classes, each particle moving to
 // omega times its local equilibrium (sor_colour_sweep), the true residual every
-// check_interval sweeps. Needs scratch only for the residual evaluation (tension, bfx, bfy).
+// check_interval sweeps. Needs scratch only for the residual evaluation (bond_scale).
 template <class Space, class T>
 RelaxResultT<T> relax_sor(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                           WallsT<T> w, BodyForceT<T> g, ColouringView colouring,
