@@ -1,5 +1,6 @@
-// Particle <-> grid coupling kernels on the paper's lattice (nx = 100, 51^2 grid) and a
-// 10^6-particle one (nx = 1000, 501^2 grid), on 1 and 2 threads.
+// Particle <-> grid coupling kernels on the paper's lattice (nx = 100, 51^2 grid), a
+// 10^6-particle one (nx = 1000, 501^2 grid) and a 10^7 one (nx = 3162, 1582^2), on 1 and
+// 2 threads.
 // Minimal traffic per particle:
 //   bin + deposit: read x, y, x_prev, y_prev, r_f (40 B) + cell index write/read (8 B) +
 //                  sorted index (4 B) = 52 B per particle (grid writes are ~1/4 per particle
@@ -39,7 +40,7 @@ void BM_deposit(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(s.L.particles.size());
   hfbench::report_bandwidth(state, static_cast<double>(n), 66.0, n * 66 / 24, threads);
 }
-BENCHMARK(BM_deposit)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 1000}, {1, 2}})
+BENCHMARK(BM_deposit)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 1000, 3162}, {1, 2}})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 void BM_seepage(benchmark::State& state) {
@@ -54,7 +55,7 @@ void BM_seepage(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(s.L.particles.size());
   hfbench::report_bandwidth(state, static_cast<double>(n), 38.0, n * 38 / 24, threads);
 }
-BENCHMARK(BM_seepage)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 1000}, {1, 2}})
+BENCHMARK(BM_seepage)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 1000, 3162}, {1, 2}})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Pore-pressure solver benchmarks (issue 4): batched Thomas sweeps along x and y, the fused
-// ADI half steps, and a full Peaceman-Rachford step, on n x n grids (n = 256, 1024, 4096),
+// ADI half steps, and a full Peaceman-Rachford step, on n x n grids (n = 51 as in the
+// paper's scenes, 1024, 4096),
 // 1 and 2 threads; unknowns/s and the fraction of the roofline probe's bandwidth.
 //
 // Minimal bytes per unknown (8-byte doubles; scratch assumed cache-resident):
@@ -146,11 +147,19 @@ void BM_adi_step(benchmark::State& state) {
   const double unknowns = static_cast<double>(n) * n;
   hfbench::report_bandwidth(state, unknowns, 170.0, static_cast<std::size_t>(unknowns) * 3,
                             threads);
+  // The step's time over three streaming passes over its arrays at the probe's bandwidth:
+  // P, K, phi, vsx, vsy, t_x, t_y, rc, src, p* (10 doubles) and the fixed code (1 byte)
+  // per node. <= 2 is the performance issue's target at 1024^2.
+  const double pass_bytes = 81.0 * unknowns;
+  const double probe = hfbench::triad_bandwidth(static_cast<std::size_t>(unknowns) * 3, threads);
+  state.counters["vs_3_passes"] = benchmark::Counter(
+      probe / (3.0 * pass_bytes), benchmark::Counter::kIsIterationInvariantRate |
+                                      benchmark::Counter::kInvert);
 }
 
 void sizes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"n", "threads"})
-      ->ArgsProduct({{256, 1024, 4096}, {1, 2}})
+      ->ArgsProduct({{51, 1024, 4096}, {1, 2}})
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
 }

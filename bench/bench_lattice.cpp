@@ -12,7 +12,9 @@
 //     pass 2, first 4 + 6 x (bond 4 + other 4) + 3 bonds x scale 8 + x, y, radius, fext 40
 //     + fx, fy written 16 = 132 B                                                -> 231 B.
 //   sor sweep (all colours), per particle: lattice_forces' 165 B + flags 1 + x, y written 16
-//                                                                                 -> 182 B.
+//                                                                                 -> 182 B;
+//     sor colour sweep: the same 182 B per member of the colour (its neighbours' positions
+//     are the other colours' and assumed to hit cache).
 //   cg iteration, per particle: 2 force passes (2 x 165 B) + 2 line moves (2 x 48 B: x, y, dx,
 //     dy read, x, y written) + 4 dots F.d / F.z (4 x 33 B) + 2 residual maxima (2 x 17 B) +
 //     preconditioner (165 B - 16 + 16 z written) + direction update (48 B)      -> 805 B.
@@ -20,6 +22,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "hydrofrac/core/bench_r1.hpp"
@@ -33,13 +36,27 @@ namespace {
 
 using namespace hf;
 
-// BENCH-R1 lattice, slightly perturbed so the work is not at a trivial fixed point.
-BenchR1 perturbed(index_t nx) {
-  BenchR1 r = make_bench_r1(nx);
-  auto& p = r.lattice.particles;
-  for (index_t q = 0; q < p.size(); ++q)
-    if (!(p.flags[q] & particle_fixed)) p.x[q] += 1e-3 * std::sin(0.37 * q);
-  return r;
+// BENCH-R1 lattice, slightly perturbed so the work is not at a trivial fixed point. One
+// lattice is cached (the large one takes seconds to build and ~4 GB); kernels that move
+// particles leave it perturbed, which changes nothing about their cost.
+BenchR1& perturbed(index_t nx) {
+  static std::unique_ptr<BenchR1> cached;
+  if (!cached || cached->nx != nx) {
+    cached.reset();
+    cached = std::make_unique<BenchR1>(make_bench_r1(nx));
+    auto& p = cached->lattice.particles;
+    for (index_t q = 0; q < p.size(); ++q)
+      if (!(p.flags[q] & particle_fixed)) p.x[q] += 1e-3 * std::sin(0.37 * q);
+  }
+  return *cached;
+}
+
+// Small (the paper's 11 500 particles), medium (1.16e6) and large (1.16e7) lattices.
+void lattice_sizes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"nx", "threads"})
+      ->ArgsProduct({{100, 1000, 3162}, {1, 2}})
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
 }
 
 constexpr std::size_t probe_size(index_t particles) {
@@ -50,7 +67,7 @@ void BM_lattice_forces(benchmark::State& state) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
-  BenchR1 r = perturbed(nx);
+  BenchR1& r = perturbed(nx);
   const auto p = r.lattice.particles.view();
   const auto b = r.lattice.bonds.view();
   const auto inc = r.lattice.bonds.incidence();
@@ -60,17 +77,13 @@ void BM_lattice_forces(benchmark::State& state) {
   }
   hfbench::report_bandwidth(state, p.n, 165.0, probe_size(p.n), threads);
 }
-BENCHMARK(BM_lattice_forces)
-    ->ArgNames({"nx", "threads"})
-    ->ArgsProduct({{100, 1000}, {1, 2}})
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_lattice_forces)->Apply(lattice_sizes);
 
 void BM_bond_forces_two_pass(benchmark::State& state) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
-  BenchR1 r = perturbed(nx);
+  BenchR1& r = perturbed(nx);
   const auto p = r.lattice.particles.view();
   const auto b = r.lattice.bonds.view();
   const auto inc = r.lattice.bonds.incidence();
@@ -82,17 +95,13 @@ void BM_bond_forces_two_pass(benchmark::State& state) {
   }
   hfbench::report_bandwidth(state, p.n, 231.0, probe_size(p.n), threads);
 }
-BENCHMARK(BM_bond_forces_two_pass)
-    ->ArgNames({"nx", "threads"})
-    ->ArgsProduct({{100, 1000}, {1, 2}})
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_bond_forces_two_pass)->Apply(lattice_sizes);
 
 void BM_sor_sweep(benchmark::State& state) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
-  BenchR1 r = perturbed(nx);
+  BenchR1& r = perturbed(nx);
   Mechanics m(r.lattice.particles, r.lattice.bonds, MechanicsParams{});
   const Colouring& c = m.colouring();
   const auto p = r.lattice.particles.view();
@@ -108,11 +117,26 @@ void BM_sor_sweep(benchmark::State& state) {
   }
   hfbench::report_bandwidth(state, p.n, 182.0, probe_size(p.n), threads);
 }
-BENCHMARK(BM_sor_sweep)
-    ->ArgNames({"nx", "threads"})
-    ->ArgsProduct({{100, 1000}, {1, 2}})
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_sor_sweep)->Apply(lattice_sizes);
+
+// One colour class of the sor sweep (the first; a third of the particles): per member.
+void BM_sor_colour_sweep(benchmark::State& state) {
+  const auto nx = static_cast<index_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  hfbench::ThreadScope scope(threads);
+  BenchR1& r = perturbed(nx);
+  Mechanics m(r.lattice.particles, r.lattice.bonds, MechanicsParams{});
+  const Colouring& c = m.colouring();
+  const auto p = r.lattice.particles.view();
+  const auto b = r.lattice.bonds.view();
+  const auto inc = r.lattice.bonds.incidence();
+  const index_t count = c.first[1] - c.first[0];
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sor_colour_sweep(Threads{}, p, b, inc, Walls{}, BodyForce{},
+                                              c.members.data(), count, 1.1, 0.1));
+  hfbench::report_bandwidth(state, count, 182.0, probe_size(p.n), threads);
+}
+BENCHMARK(BM_sor_colour_sweep)->Apply(lattice_sizes);
 
 // The kernel sequence of one CG iteration (two force passes of the secant line search,
 // dots, preconditioner, direction update), as Mechanics::relax_cg runs it.
@@ -120,7 +144,7 @@ void BM_cg_iteration(benchmark::State& state) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
-  BenchR1 r = perturbed(nx);
+  BenchR1& r = perturbed(nx);
   const auto p = r.lattice.particles.view();
   const auto b = r.lattice.bonds.view();
   const auto inc = r.lattice.bonds.incidence();
@@ -145,11 +169,7 @@ void BM_cg_iteration(benchmark::State& state) {
   }
   hfbench::report_bandwidth(state, p.n, 805.0, probe_size(p.n), threads);
 }
-BENCHMARK(BM_cg_iteration)
-    ->ArgNames({"nx", "threads"})
-    ->ArgsProduct({{100, 1000}, {1, 2}})
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cg_iteration)->Apply(lattice_sizes);
 
 // BENCH-R1 time to solution: relax from the reference state to max|F|/(k a) < 1e-8.
 void BM_bench_r1(benchmark::State& state) {
@@ -188,6 +208,18 @@ BENCHMARK(BM_bench_r1)
     ->ArgsProduct({{100}, {0, 1}, {1, 2}})
     ->Args({316, 1, 1})
     ->Args({316, 1, 2})
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The long cases (minutes each; tools/bench_compare.py runs them with --all): sor on the
+// 115 340-particle lattice, cg on the 1.16e6-particle one.
+void BM_bench_r1_long(benchmark::State& state) { BM_bench_r1(state); }
+BENCHMARK(BM_bench_r1_long)
+    ->ArgNames({"nx", "scheme", "threads"})
+    ->Args({316, 0, 2})
+    ->Args({1000, 1, 1})
+    ->Args({1000, 1, 2})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -1,10 +1,14 @@
 // The coupled step end to end, and the proof that a scene runs only the physics it needs:
 // a dry lattice step (no [fluid], no [gravity]) against exactly the lattice kernels it runs
 // (advance the walls, relax), on the same state, in the same run. Their ratio should be ~1.
-// Also the paper's point-source scene per coupled step.
+// Also the point-source scene per coupled step and end to end.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
+#include "hydrofrac/core/io/progress.hpp"
 #include "hydrofrac/core/mechanics.hpp"
+#include "hydrofrac/core/run.hpp"
 #include "hydrofrac/core/scene/scene_io.hpp"
 #include "hydrofrac/core/simulation.hpp"
 #include "roofline.hpp"
@@ -67,17 +71,55 @@ BENCHMARK(BM_dry_step)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 316}, {1
 BENCHMARK(BM_dry_kernels)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 316}, {1, 2}})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// One coupled step of the point-source scene at nx (deposit, ADI, seepage, relaxation),
+// breaking off so every step does the same kind of work. At the paper's size this is the
+// launch-overhead check: 2 threads must at least match 1 (which runs every loop serially).
 void BM_point_source_step(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
   hf::Scene s = hf::load_scene("point-source");
-  s.breaking.enabled = false;  // steady per-step work: deposit, ADI, seepage, relaxation
+  s.lattice.nx = state.range(0);
+  s.breaking.enabled = false;
   hf::Simulation sim(s);
-  for (auto _ : state) sim.step();
+  double evals = 0;
+  for (auto _ : state) evals += sim.step().force_evaluations;
   state.counters["particles"] = sim.particles().size();
+  state.counters["force_evals_per_step"] = evals / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_point_source_step)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()
+BENCHMARK(BM_point_source_step)->ArgNames({"nx", "threads"})->ArgsProduct({{100}, {1, 2}})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
+// Long: the 10^6-particle scene (tools/bench_compare.py --all).
+void BM_point_source_step_long(benchmark::State& state) { BM_point_source_step(state); }
+BENCHMARK(BM_point_source_step_long)->ArgNames({"nx", "threads"})
+    ->ArgsProduct({{1000}, {1, 2}})->Iterations(3)->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// The default point-source scene end to end, as `hydrofrac run point-source` does it
+// (snapshots, pictures, checkpoints into a temporary run directory): its first `steps`
+// steps (150: past the first fractures), or all 1200 in the long variant.
+void BM_point_source_run(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
+  hfbench::ThreadScope scope(threads);
+  const hf::Scene s = hf::load_scene("point-source");
+  const auto dir = std::filesystem::temp_directory_path() / "hydrofrac-bench-run";
+  hf::RunOptions o;
+  o.out = dir;
+  o.force = true;
+  o.steps = state.range(0);
+  o.progress = hf::io::ProgressMode::quiet;
+  for (auto _ : state) {
+    if (hf::run_scene(s, o) != hf::RunStatus::completed) state.SkipWithError("run failed");
+  }
+  std::filesystem::remove_all(dir);
+  const double steps = static_cast<double>(state.range(0));
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["steps"] = steps;
+}
+BENCHMARK(BM_point_source_run)->ArgNames({"steps", "threads"})->ArgsProduct({{150}, {1, 2}})
+    ->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+void BM_point_source_run_long(benchmark::State& state) { BM_point_source_run(state); }
+BENCHMARK(BM_point_source_run_long)->ArgNames({"steps", "threads"})
+    ->ArgsProduct({{1200}, {2}})->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace

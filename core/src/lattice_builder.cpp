@@ -34,8 +34,9 @@ Lattice build_lattice(const LatticeSpec& spec) {
   for (index_t j = 0; j < ny; ++j) {
     for (index_t i = 0; i < nx; ++i) {
       const index_t q = j * nx + i;
-      p.x[q] = spec.x0 + i * a + ((j & 1) ? 0.5 * a : 0.0);
-      p.y[q] = spec.y0 + j * a * half_sqrt3;
+      const LatticePosition r = reference_position(spec, q);
+      p.x[q] = r.x;
+      p.y[q] = r.y;
       p.x_prev[q] = p.x[q];
       p.y_prev[q] = p.y[q];
       p.radius[q] = p.fluid_radius[q] = 0.5 * a;

@@ -145,11 +145,7 @@ class RunLoop {
     const ParticleStore& p = sim_->particles();
     const auto n = static_cast<std::size_t>(p.size());
     SnapshotFields& f = fields_;
-    f.ux.resize(n), f.uy.resize(n);
-    for (std::size_t q = 0; q < n; ++q) {
-      f.ux[q] = p.x[q] - sim_->x_ref()[q];
-      f.uy[q] = p.y[q] - sim_->y_ref()[q];
-    }
+    sim_->displacements(f.ux, f.uy);
     const StressField& s = sim_->stress();
     f.ratio = sim_->mechanics().strength_ratios();
     io::SnapshotFrame fr;

@@ -86,8 +86,6 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
                             spring_strength(L));
   auto& p = lattice_.particles;
   auto& b = lattice_.bonds;
-  x_ref_ = p.x;
-  y_ref_ = p.y;
   box_margin_ = 3 * lattice_spacing(L);
 
   // Hydraulic radius: the scene's factor and the layers' (seals).
@@ -348,6 +346,17 @@ StepRecord Simulation::diagnostics(const BreakReport& br, index_t iters, index_t
   if (solver_ && !solver_->sources().held.empty())
     r.source_pressure = solver_->sources().held.front().at(time_);
   return r;
+}
+
+void Simulation::displacements(std::vector<real>& ux, std::vector<real>& uy) const {
+  const auto& p = lattice_.particles;
+  ux.resize(static_cast<std::size_t>(p.size()));
+  uy.resize(static_cast<std::size_t>(p.size()));
+  for (index_t q = 0; q < p.size(); ++q) {
+    const LatticePosition r = reference_position(lattice_.spec, q);
+    ux[q] = p.x[q] - r.x;
+    uy[q] = p.y[q] - r.y;
+  }
 }
 
 StressField Simulation::stress() const {

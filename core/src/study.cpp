@@ -200,8 +200,10 @@ CoupledResult run_coupled(const Scene& scene) {
     }
     r.broken = sim.bonds().broken;
     const auto& p = sim.particles();
-    for (index_t q = 0; q < p.size(); ++q) r.ux_uy.push_back(p.x[q] - sim.x_ref()[q]);
-    for (index_t q = 0; q < p.size(); ++q) r.ux_uy.push_back(p.y[q] - sim.y_ref()[q]);
+    std::vector<real> ux, uy;
+    sim.displacements(ux, uy);
+    r.ux_uy = ux;
+    r.ux_uy.insert(r.ux_uy.end(), uy.begin(), uy.end());
     if (const PressureGrid* g = sim.grid()) {
       r.P = g->P;
       r.grid_nx = g->nx();

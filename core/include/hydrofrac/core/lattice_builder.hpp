@@ -14,6 +14,18 @@ struct LatticeSpec {
   real strength = 1e300;  // tensile strength f_c of every spring [N/m] (disorder comes later)
 };
 
+// As-built position of particle q = j * nx + i of a lattice built from spec [m] (rows
+// alternate by half a spacing). build_lattice places particles exactly here, so the
+// reference state of a run never needs to be stored.
+struct LatticePosition {
+  real x, y;
+};
+inline LatticePosition reference_position(const LatticeSpec& s, index_t q) {
+  const index_t i = q % s.nx, j = q / s.nx;
+  return {s.x0 + i * s.spacing + ((j & 1) ? 0.5 * s.spacing : 0.0),
+          s.y0 + j * s.spacing * 0.86602540378443864676};
+}
+
 struct Lattice {
   ParticleStore particles;
   BondStore bonds;

@@ -82,7 +82,8 @@ struct PressureSolverOptions {
   int rannacher_steps = 2;  // full steps done as 2 BE half steps after a jump
   bool solid_velocity = true;   // use the grid's vsx, vsy (when non-null) in eq. 9
   bool validate_fields = true;  // check porosity > 0, K >= 0, finite P before each step
-  index_t slots = 64;           // parallel work items per half step (scratch per item)
+  index_t slots = 8;            // parallel work items per half step (scratch per item:
+                                // 4 per thread balance two threads; results do not depend on it)
 };
 
 class PressureSolver {

@@ -84,8 +84,8 @@ class Simulation {
   PressureSolver* pressure_solver() { return solver_.get(); }
 
   // Reference (initial) positions, for displacement fields [m].
-  const std::vector<real>& x_ref() const { return x_ref_; }
-  const std::vector<real>& y_ref() const { return y_ref_; }
+  // Displacement of every particle from its as-built position [m] (into ux, uy, resized).
+  void displacements(std::vector<real>& ux, std::vector<real>& uy) const;
   // Per-particle virial stress of the current state (computed on demand).
   StressField stress() const;  // computed on demand (output only: 6 values per particle)
   // Breaking events of the whole run, in order (time filled in).
@@ -132,7 +132,6 @@ class Simulation {
   std::optional<PressureGrid> grid_;
   std::unique_ptr<GridCoupling> coupling_;
   std::unique_ptr<PressureSolver> solver_;
-  std::vector<real> x_ref_, y_ref_;
   std::vector<real> prev_porosity_, prev_permeability_;  // last deposit (extrapolated coefficients)
   std::vector<Event> events_;
   std::vector<index_t> breaks_per_step_;

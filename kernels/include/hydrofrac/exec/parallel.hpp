@@ -29,7 +29,7 @@ template <class F>
 void parallel_for(Threads s, index_t n, F f) {
   static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
   if (n <= 0) return;
-  if (n < s.min_parallel) {
+  if (n < s.min_parallel || detail::single_thread().load(std::memory_order_relaxed)) {
     for (index_t i = 0; i < n; ++i) f(i);
     return;
   }

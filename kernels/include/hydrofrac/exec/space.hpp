@@ -4,6 +4,7 @@
 //   Threads - libstdc++ parallel algorithms (std::execution::par_unseq) on oneTBB, with a
 //             serial fallback below `min_parallel` work items (a launch costs microseconds).
 #pragma once
+#include <atomic>
 #include <memory>
 #include <mutex>
 
@@ -30,8 +31,18 @@ using DefaultSpace = Threads;
 template <class S>
 inline constexpr bool is_space_v = std::is_same_v<S, Serial> || std::is_same_v<S, Threads>;
 
+namespace detail {
+// True while the process is limited to one thread: Threads loops then take the plain
+// serial loop (exactly the Serial space's code, no parallel launch at all).
+inline std::atomic<bool>& single_thread() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+}  // namespace detail
+
 // Number of worker threads the Threads space may use, for the whole process.
-// n <= 0 restores the machine's default (all cores). Host-side only.
+// n <= 0 restores the machine's default (all cores); n = 1 runs every loop serially.
+// Host-side only.
 inline void set_thread_count(int n) {
   static std::mutex m;
   static std::unique_ptr<tbb::global_control> control;
@@ -40,6 +51,8 @@ inline void set_thread_count(int n) {
   if (n > 0)
     control = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     static_cast<std::size_t>(n));
+  detail::single_thread().store(n == 1 || (n <= 0 && tbb::info::default_concurrency() == 1),
+                                std::memory_order_relaxed);
 }
 
 // The number of threads the Threads space currently uses.

@@ -33,7 +33,8 @@ struct AdiStepParamsT {
   AdiMethod method = AdiMethod::peaceman_rachford;
   bool node_k = false;          // legacy operator (1 + beta P)(K/mu) lap P (App. A)
   bool solid_velocity = true;   // use vsx, vsy (when non-null) in eq. 9's source terms
-  index_t slots = 64;           // parallel work items per half step (scratch per item)
+  index_t slots = 8;            // parallel work items per half step (scratch per item; the
+                                // result does not depend on it: 4 per thread balance the load)
 };
 using AdiStepParams = AdiStepParamsT<real>;
 

@@ -1,0 +1,235 @@
+#!/usr/bin/env python3
+"""Run hydrofrac's Google Benchmark suites, compare every benchmark with bench/baseline.json
+and check the performance targets of the performance issue on figures from this one run.
+
+    tools/bench_compare.py                 # quick set (~10 min on two cores), compare, check
+    tools/bench_compare.py --all           # also the long cases (sor at nx = 316, 10^6
+                                           # particle time to solution, full scene run)
+    tools/bench_compare.py --filter lattice_forces
+    tools/bench_compare.py --results r.json    # compare saved results, run nothing
+    tools/bench_compare.py --update        # write the results as the new baseline
+
+Columns: time is the wall time per iteration; 'vs base' is baseline time / this time
+(> 1: faster than the baseline); bw is the fraction of the roofline probe's bandwidth (STREAM
+triad, measured in the same process at the same thread count) for the minimal traffic each
+benchmark documents. Ratios, not absolute times, are what carry between runs on a shared,
+noisy machine. Exit status 1 if a target fails (not if a benchmark is slower than baseline).
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+from datetime import datetime, timezone
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# bench_memory first, each suite in its own process (the memory figures need a fresh one).
+SUITES = ["bench_memory", "bench_foundation", "bench_lattice", "bench_coupling", "bench_fluid",
+          "bench_simulation", "bench_io"]
+UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+
+
+def run_suites(build, run_all, name_filter, min_time):
+    results = {}
+    for suite in SUITES:
+        exe = os.path.join(build, "bench", suite)
+        if not os.path.exists(exe):
+            sys.exit(f"bench_compare: {exe} not found: build with "
+                     f"`cmake --preset release && cmake --build --preset release`")
+        with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as tmp:
+            out = tmp.name
+        cmd = [exe, f"--benchmark_out={out}", "--benchmark_out_format=json",
+               f"--benchmark_min_time={min_time}"]
+        filters = []
+        if name_filter:
+            filters.append(name_filter)
+        elif not run_all:
+            cmd.append("--benchmark_filter=-_long")
+        if filters:
+            cmd.append(f"--benchmark_filter={filters[0]}")
+        print(f"== {suite}", flush=True)
+        proc = subprocess.run(cmd, stdout=subprocess.DEVNULL)
+        if proc.returncode != 0:
+            sys.exit(f"bench_compare: {suite} failed (exit {proc.returncode})")
+        with open(out) as f:
+            data = json.load(f)
+        os.unlink(out)
+        for b in data.get("benchmarks", []):
+            if b.get("run_type") == "aggregate" or b.get("error_occurred"):
+                continue
+            results[b["name"]] = normalise(b)
+    return results
+
+
+def normalise(b):
+    ns = b["real_time"] * UNIT_NS.get(b.get("time_unit", "ns"), 1.0)
+    skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
+            "iterations", "real_time", "cpu_time", "time_unit", "family_index",
+            "per_family_instance_index", "label", "aggregate_name", "aggregate_unit"}
+    counters = {k: v for k, v in b.items() if k not in skip and isinstance(v, (int, float))}
+    return {"real_time_ns": ns, "iterations": b.get("iterations", 0), "counters": counters,
+            "label": b.get("label", "")}
+
+
+def fmt_time(ns):
+    for unit, scale in (("s", 1e9), ("ms", 1e6), ("us", 1e3)):
+        if ns >= scale:
+            return f"{ns / scale:8.2f} {unit}"
+    return f"{ns:8.0f} ns"
+
+
+def table(results, baseline):
+    print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}")
+    for name in sorted(results):
+        r = results[name]
+        base = baseline.get(name)
+        b_txt = fmt_time(base["real_time_ns"]) if base else "-"
+        ratio = f"{base['real_time_ns'] / r['real_time_ns']:7.2f}x" if base else "-"
+        bw = r["counters"].get("bw_fraction")
+        bw_txt = f"{bw:6.2f}" if bw is not None else ""
+        print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}")
+
+
+def find(results, pattern):
+    rx = re.compile(pattern)
+    return {n: r for n, r in results.items() if rx.search(n)}
+
+
+def targets(results):
+    """[(target, measured text, ok or None when not measured)]"""
+    out = []
+
+    def bw_target(title, pattern, floor):
+        hits = find(results, pattern)
+        if not hits:
+            out.append((title, "not measured", None))
+            return
+        worst = min(hits.items(), key=lambda kv: kv[1]["counters"].get("bw_fraction", 0))
+        val = worst[1]["counters"].get("bw_fraction", 0)
+        out.append((title, f"lowest {val:.2f} ({worst[0]})", val >= floor))
+
+    bw_target("spring forces >= 10^6 particles: >= 50 % of probe",
+              r"^BM_(lattice_forces|bond_forces_two_pass)/nx:(1000|3162)/", 0.5)
+    bw_target("relaxation sweep (cg iteration) >= 10^6 particles: >= 50 % of probe",
+              r"^BM_cg_iteration/nx:(1000|3162)/", 0.5)
+    bw_target("relaxation sweep (sor, all colours) >= 10^6 particles: >= 50 % of probe",
+              r"^BM_sor_sweep/nx:(1000|3162)/", 0.5)
+    for axis in ("x", "y"):
+        hits = find(results, rf"^BM_thomas_{axis}<\d+>/n:4096/")
+        if not hits:
+            out.append((f"Thomas {axis} at 4096^2: >= 35 %", "not measured", None))
+            continue
+        for th in (1, 2):
+            sub = {n: r for n, r in hits.items() if f"threads:{th}/" in n}
+            if not sub:
+                continue
+            best = max(sub.items(), key=lambda kv: kv[1]["counters"].get("bw_fraction", 0))
+            val = best[1]["counters"]["bw_fraction"]
+            out.append((f"Thomas {axis} at 4096^2, {th} thread(s): >= 35 % of probe",
+                        f"{val:.2f} ({best[0]})", val >= 0.35))
+    for th in (1, 2):
+        r = results.get(f"BM_adi_step/n:1024/threads:{th}/real_time")
+        if r:
+            v = r["counters"].get("vs_3_passes", float("nan"))
+            out.append((f"ADI step at 1024^2, {th} thread(s): <= 2x three streaming passes",
+                        f"{v:.2f}x", v <= 2.0))
+    # Two threads against one on the large kernels.
+    speedups = []
+    for name, r in results.items():
+        m = re.match(r"^(BM_[^/]+)/(n|nx):(\d+)/threads:2/real_time$", name)
+        if not m or m.group(3) not in ("3162", "4096"):
+            continue
+        one = results.get(name.replace("threads:2", "threads:1"))
+        if one:
+            speedups.append((one["real_time_ns"] / r["real_time_ns"], name))
+    if speedups:
+        # the best lockstep width of each Thomas/ADI family counts, not every width
+        fam = {}
+        for s, n in speedups:
+            key = re.sub(r"<\d+>", "", n)
+            if key not in fam or s > fam[key][0]:
+                fam[key] = (s, n)
+        worst = min(fam.values())
+        out.append(("2 threads vs 1 on the large kernels: >= 1.7x",
+                    f"lowest {worst[0]:.2f}x ({worst[1]})", worst[0] >= 1.7))
+    one = results.get("BM_point_source_step/nx:100/threads:1/real_time")
+    two = results.get("BM_point_source_step/nx:100/threads:2/real_time")
+    if one and two:
+        s = one["real_time_ns"] / two["real_time_ns"]
+        out.append(("coupled step at the paper's size: Threads (2) >= Serial (1 thread)",
+                    f"{s:.2f}x", s >= 1.0))
+    for th in (1, 2):
+        sor = results.get(f"BM_bench_r1/nx:100/scheme:0/threads:{th}/iterations:1/real_time")
+        cg = results.get(f"BM_bench_r1/nx:100/scheme:1/threads:{th}/iterations:1/real_time")
+        if sor and cg:
+            s = sor["real_time_ns"] / cg["real_time_ns"]
+            out.append((f"BENCH-R1 nx=100, {th} thread(s): cg >= 30x sooner than sor",
+                        f"{s:.1f}x", s >= 30))
+    sor = results.get("BM_bench_r1_long/nx:316/scheme:0/threads:2/iterations:1/real_time")
+    cg = results.get("BM_bench_r1/nx:316/scheme:1/threads:2/iterations:1/real_time")
+    small_sor = results.get("BM_bench_r1/nx:100/scheme:0/threads:2/iterations:1/real_time")
+    small_cg = results.get("BM_bench_r1/nx:100/scheme:1/threads:2/iterations:1/real_time")
+    if sor and cg and small_sor and small_cg:
+        big = sor["real_time_ns"] / cg["real_time_ns"]
+        small = small_sor["real_time_ns"] / small_cg["real_time_ns"]
+        out.append(("BENCH-R1 gap grows with size (2 threads, nx 100 -> 316)",
+                    f"{small:.1f}x -> {big:.1f}x", big > small))
+    mem = results.get("BM_memory_per_particle/iterations:1/real_time")
+    if mem:
+        v = mem["counters"].get("bytes_per_particle", float("nan"))
+        out.append(("resident bytes per particle at 10^6 (double, grid included): <= 300",
+                    f"{v:.0f} B", v <= 300))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
+    ap.add_argument("--baseline", default=os.path.join(ROOT, "bench", "baseline.json"))
+    ap.add_argument("--all", action="store_true", help="include the long benchmarks")
+    ap.add_argument("--filter", default="", help="Google Benchmark filter regex")
+    ap.add_argument("--min-time", default="0.3", help="seconds per benchmark (default 0.3)")
+    ap.add_argument("--results", help="compare these saved results instead of running")
+    ap.add_argument("--save", help="also write this run's results to this file")
+    ap.add_argument("--update", action="store_true", help="write results as the baseline")
+    a = ap.parse_args()
+
+    if a.results:
+        with open(a.results) as f:
+            results = json.load(f)["benchmarks"]
+    else:
+        results = run_suites(a.build, a.all, a.filter, a.min_time)
+    baseline = {}
+    if os.path.exists(a.baseline):
+        with open(a.baseline) as f:
+            baseline = json.load(f)["benchmarks"]
+    table(results, baseline)
+    print("\nTargets (figures from this run):")
+    failed = False
+    for title, measured, ok in targets(results):
+        mark = "  -  " if ok is None else ("PASS " if ok else "FAIL ")
+        failed |= ok is False
+        print(f"  {mark} {title}: {measured}")
+    doc = {"machine": {"host": platform.node(), "cpus": os.cpu_count(),
+                       "processor": platform.processor() or platform.machine(),
+                       "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")},
+           "benchmarks": results}
+    if a.save:
+        with open(a.save, "w") as f:
+            json.dump(doc, f, indent=1, sort_keys=True)
+    if a.update:
+        merged = dict(baseline)
+        merged.update(results)
+        doc["benchmarks"] = merged
+        with open(a.baseline, "w") as f:
+            json.dump(doc, f, indent=1, sort_keys=True)
+        print(f"\nwrote {a.baseline} ({len(merged)} benchmarks)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
