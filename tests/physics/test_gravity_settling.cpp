@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hydrofrac/core/elastic_constants.hpp"
+#include "hydrofrac/core/lithostatic_stress.hpp"
 #include "hydrofrac/core/scene/scene_io.hpp"
 #include "hydrofrac/core/simulation.hpp"
 
@@ -27,30 +29,24 @@ TEST(GravitySettling, OverburdenAndBodyForceGiveLithostaticStress) {
   const real width = w.right - w.left;
   EXPECT_NEAR(top_force / width, rho_eff * g * depth, 0.01 * rho_eff * g * depth);
 
-  const StressField& st = sim.stress();
-  const auto& p = sim.particles();
   const real a = sc.lattice.width / sc.lattice.nx;
-  const real surface = w.top;  // the box top: depth of a particle = depth + (top - y)
-  real worst_v = 0, ratio_sum = 0;
-  int n = 0;
-  for (index_t q = 0; q < p.size(); ++q) {
-    const real x = p.x[q], y = p.y[q];
-    if (x < w.left + 6 * a || x > w.right - 6 * a || y < w.bottom + 6 * a || y > w.top - 3 * a)
-      continue;
-    const real z = depth + (surface - y);
-    const real sv = -st.syy[q], sh = -st.sxx[q];
-    worst_v = std::max(worst_v, std::abs(sv / (rho_eff * g * z) - 1));
-    ratio_sum += sh / sv;
-    ++n;
-  }
-  ASSERT_GT(n, 5000);
+  LithostaticProfile at;  // the depth of a particle is depth + (top - y)
+  at.left = w.left + 6 * a, at.right = w.right - 6 * a;
+  at.bottom = w.bottom + 6 * a, at.top = w.top - 3 * a;
+  at.surface_y = w.top;
+  at.surface_depth = depth;
+  at.rho_eff_g = rho_eff * g;
+  const auto& p = sim.particles();
+  const LithostaticMeasure m = measure_lithostatic(p.x, p.y, sim.stress(), at);
+  const real worst_v = m.worst_sigma_v;
+  ASSERT_GT(m.n, 5000u);
   EXPECT_LT(worst_v, 0.02) << "sigma_v = rho_eff g depth within 2 % everywhere inside";
   std::printf("settled: worst |sigma_v / (rho_eff g z) - 1| = %.4f, mean sigma_h / sigma_v = %.4f, "
               "top wall %.4g Pa (overburden %.4g Pa)\n",
-              worst_v, ratio_sum / n, top_force / width, rho_eff * g * depth);
+              worst_v, m.mean_ratio, top_force / width, rho_eff * g * depth);
   // nu_2D = 1/3 (not the plane-strain 1/2); the elastic side walls give way by ~1 mm, which
   // lowers sigma_h by ~4 %.
-  EXPECT_NEAR(ratio_sum / n, 1.0 / 3.0, 0.05 / 3) << "sigma_h / sigma_v with fixed sides";
+  EXPECT_NEAR(m.mean_ratio, lattice_poisson_ratio, 0.05 / 3) << "sigma_h / sigma_v with fixed sides";
 }
 
 }  // namespace
