@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
   study->add_option("--scene", study_opt.scene, "base scene of the coupled group");
   study->add_option("--steps", study_opt.steps, "coupled steps (default: the scene's; quick: 60 %)");
   study->add_option("--nx", study_opt.nx, "lattice size of the coupled group (quick: 50)");
+  study->add_option("--group", study_opt.groups,
+                    "run only these groups: relaxation, diffusion, elastic, lithostatic, coupled");
   study->add_flag("--quiet,-q", quiet, "no progress lines");
 
   CLI11_PARSE(app, argc, argv);

@@ -1,5 +1,6 @@
 #include "hydrofrac/core/study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,9 +8,11 @@
 #include <numbers>
 
 #include "hydrofrac/core/bench_r1.hpp"
+#include "hydrofrac/core/elastic_constants.hpp"
 #include "hydrofrac/core/io/atomic_file.hpp"
 #include "hydrofrac/core/io/csv_writer.hpp"
 #include "hydrofrac/core/io/xy_plot.hpp"
+#include "hydrofrac/core/lithostatic_stress.hpp"
 #include "hydrofrac/core/mechanics.hpp"
 #include "hydrofrac/core/pressure_solver.hpp"
 #include "hydrofrac/core/scene/scene_io.hpp"
@@ -31,6 +34,17 @@ std::string sci(double v) {
   std::snprintf(buf, sizeof buf, "%.0e", v);
   return buf;
 }
+
+// A CSV number: empty when not measured (NaN).
+std::string csv_number(double v, const char* fmt = "%.6g") {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+// A Markdown error cell: "-" when not measured (NaN).
+std::string md_error(double v) { return std::isnan(v) ? "-" : csv_number(v, "%.2e"); }
 
 double rel_l2(const std::vector<real>& a, const std::vector<real>& ref) {
   double num = 0, den = 0;
@@ -174,6 +188,76 @@ void diffusion_group(const StudyOptions& o, std::vector<StudyRow>& rows,
   }
 }
 
+// ---------------------------------------------------------------- lattice groups (exact)
+
+// Runs `measure(scheme, tolerance, row)` for each relaxation scheme and each tolerance
+// (max |F| / (k a), 1e-4 to 1e-10) of an exact-solution lattice group, timing it: measure
+// fills the row's errors and returns its relaxation's report (for the force evaluations).
+template <class Measure>
+void lattice_tolerance_sweep(const char* group, std::vector<StudyRow>& rows,
+                             const std::function<void(const std::string&)>& log,
+                             Measure measure) {
+  for (RelaxScheme scheme : {RelaxScheme::cg, RelaxScheme::sor}) {
+    for (real tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+      log(std::string(group) + ": " + to_string(scheme) + " tolerance " + sci(tol));
+      StudyRow row;
+      row.group = group;
+      row.knob = to_string(scheme);
+      row.setting = sci(tol);
+      const auto t0 = clock_type::now();
+      const RelaxReport rep = measure(scheme, tol, row);
+      row.wall_s = seconds_since(t0);
+      row.force_evaluations = rep.force_evaluations;
+      rows.push_back(row);
+    }
+  }
+}
+
+// The uniaxial squeeze (strain 1e-4, rows horizontal, walls top and bottom) relaxed by each
+// scheme to each tolerance: E_2D and nu_2D of the interior against 2k/sqrt(3) and 1/3.
+// A tolerance near the imposed strain leaves the interior barely loaded.
+void elastic_group(const StudyOptions&, std::vector<StudyRow>& rows,
+                   const std::function<void(const std::string&)>& log) {
+  lattice_tolerance_sweep("elastic", rows, log, [](RelaxScheme scheme, real tol, StudyRow& row) {
+    UniaxialTest t;
+    t.along_y = true;
+    t.scheme = scheme;
+    t.tolerance = tol;
+    t.max_iterations = 2000000;
+    const UniaxialResult u = uniaxial_squeeze(t);
+    row.young_error = std::fabs(u.E / lattice_young_modulus(t.k) - 1);
+    row.poisson_error = std::fabs(u.nu / lattice_poisson_ratio - 1);
+    row.error = row.young_error;
+    row.error_measure = "|E/E_2D - 1| of a uniaxially squeezed block (strain 1e-4, " +
+                        std::to_string(u.interior) + " interior particles); also nu vs 1/3";
+    return u.relax;
+  });
+}
+
+// The gravity column (40 x 60, fixed sides and bottom) relaxed by each scheme to each
+// tolerance: sigma_v against rho_eff g z and sigma_h / sigma_v against 1/3. The buoyant
+// weight of one particle is 1.3e-5 k a, so a tolerance above that leaves the column
+// unloaded (error 1).
+void lithostatic_group(const StudyOptions&, std::vector<StudyRow>& rows,
+                       const std::function<void(const std::string&)>& log) {
+  lattice_tolerance_sweep("lithostatic", rows, log, [](RelaxScheme scheme, real tol, StudyRow& row) {
+    GravityColumnTest t;
+    t.scheme = scheme;
+    t.tolerance = tol;
+    t.max_iterations = 2000000;
+    const GravityColumnResult c = settle_gravity_column(t);
+    row.sigma_v_error = c.measure.worst_sigma_v;
+    // An unloaded column (sigma_v error near 1) has no meaningful sigma_h / sigma_v.
+    if (c.measure.worst_sigma_v < 0.5)
+      row.stress_ratio_error = std::fabs(c.measure.mean_ratio / lattice_poisson_ratio - 1);
+    row.error = row.sigma_v_error;
+    row.error_measure = "max |sigma_v / (rho_eff g z) - 1| in a gravity column (" +
+                        std::to_string(c.measure.n) +
+                        " interior particles); also mean sigma_h/sigma_v vs 1/3";
+    return c.relax;
+  });
+}
+
 // ---------------------------------------------------------------- coupled (reference run)
 
 struct CoupledResult {
@@ -185,6 +269,7 @@ struct CoupledResult {
   std::vector<real> P, ux_uy;
   index_t grid_nx = 0;
   real grid_dx = 0;
+  FractureStats stats;  // what `hydrofrac analyze` reports of the final state
 };
 
 CoupledResult run_coupled(const Scene& scene) {
@@ -199,6 +284,8 @@ CoupledResult run_coupled(const Scene& scene) {
       if (r.first_failure < 0 && rec.broken_total > 0) r.first_failure = rec.time;
     }
     r.broken = sim.bonds().broken;
+    const auto [xs, ys] = sim.source_position();
+    r.stats = fracture_stats(sim.particles(), sim.bonds(), xs, ys, sim.breaks_per_step());
     const auto& p = sim.particles();
     for (index_t q = 0; q < p.size(); ++q) r.ux_uy.push_back(p.x[q] - sim.x_ref()[q]);
     for (index_t q = 0; q < p.size(); ++q) r.ux_uy.push_back(p.y[q] - sim.y_ref()[q]);
@@ -282,7 +369,9 @@ void coupled_group(const StudyOptions& o, std::vector<StudyRow>& rows,
                              : "run failed: " + r.failure;
     row.broken_ref = static_cast<double>(std::count(ref.broken.begin(), ref.broken.end(), 1));
     row.first_failure_ref = ref.first_failure;
+    row.stats_ref = ref.stats;
     if (r.ok) {
+      row.stats = r.stats;
       row.broken = static_cast<double>(std::count(r.broken.begin(), r.broken.end(), 1));
       row.first_failure = r.first_failure;
       row.jaccard = r.broken.size() == ref.broken.size() ? jaccard(r.broken, ref.broken) : 0;
@@ -306,6 +395,7 @@ void coupled_group(const StudyOptions& o, std::vector<StudyRow>& rows,
     row.adi_steps = ref.adi_steps;
     row.broken = row.broken_ref = static_cast<double>(std::count(ref.broken.begin(), ref.broken.end(), 1));
     row.first_failure = row.first_failure_ref = ref.first_failure;
+    row.stats = row.stats_ref = ref.stats;
     row.error_measure = "reference";
     rows.push_back(row);
   }
@@ -358,10 +448,22 @@ std::vector<StudyRow> run_study(const StudyOptions& o,
   const auto log = [&](const std::string& s) {
     if (log_in) log_in(s);
   };
+  using Group = void (*)(const StudyOptions&, std::vector<StudyRow>&,
+                         const std::function<void(const std::string&)>&);
+  const std::pair<const char*, Group> groups[] = {
+      {"relaxation", relaxation_group}, {"diffusion", diffusion_group},
+      {"elastic", elastic_group},       {"lithostatic", lithostatic_group},
+      {"coupled", coupled_group}};
+  for (const auto& g : o.groups) {
+    if (std::none_of(std::begin(groups), std::end(groups),
+                     [&](const auto& known) { return g == known.first; }))
+      throw std::invalid_argument("study: unknown group '" + g + "'");
+  }
   std::vector<StudyRow> rows;
-  relaxation_group(o, rows, log);
-  diffusion_group(o, rows, log);
-  coupled_group(o, rows, log);
+  for (const auto& [name, run] : groups) {
+    if (o.groups.empty() || std::find(o.groups.begin(), o.groups.end(), name) != o.groups.end())
+      run(o, rows, log);
+  }
   return rows;
 }
 
@@ -369,43 +471,105 @@ std::string write_study(const fs::path& dir, const std::vector<StudyRow>& rows) 
   fs::create_directories(dir);
   {
     std::string csv =
-        "group,knob,setting,wall_s,force_evaluations,adi_steps,error,error_measure,broken,"
-        "broken_ref,first_failure_s,first_failure_ref_s,jaccard,pressure_l2,displacement_l2\n";
+        "group,knob,setting,wall_s,force_evaluations,adi_steps,error,error_measure,"
+        "young_error,poisson_error,sigma_v_error,stress_ratio_error,broken,"
+        "broken_ref,first_failure_s,first_failure_ref_s,jaccard,pressure_l2,displacement_l2,"
+        "anisotropy,anisotropy_ref,principal_deg,principal_deg_ref,extent_x_m,extent_x_ref_m,"
+        "extent_y_m,extent_y_ref_m,episodes,episodes_ref,clusters,clusters_ref\n";
     char buf[512];
     for (const auto& r : rows) {
-      std::snprintf(buf, sizeof buf, "%s,%s,%s,%.6g,%.17g,%.17g,%.6g,\"%s\",%g,%g,%.9g,%.9g,%.6g,%.6g,%.6g\n",
-                    r.group.c_str(), r.knob.c_str(), r.setting.c_str(), r.wall_s,
-                    r.force_evaluations, r.adi_steps, r.error, r.error_measure.c_str(), r.broken,
-                    r.broken_ref, r.first_failure, r.first_failure_ref, r.jaccard, r.pressure_l2,
+      std::snprintf(buf, sizeof buf, "%s,%s,%s,%.6g,%.17g,%.17g,%.6g,\"%s\",", r.group.c_str(),
+                    r.knob.c_str(), r.setting.c_str(), r.wall_s, r.force_evaluations,
+                    r.adi_steps, r.error, r.error_measure.c_str());
+      csv += buf;
+      for (double v : {r.young_error, r.poisson_error, r.sigma_v_error, r.stress_ratio_error})
+        csv += csv_number(v) + ",";
+      std::snprintf(buf, sizeof buf, "%g,%g,%.9g,%.9g,%.6g,%.6g,%.6g", r.broken, r.broken_ref,
+                    r.first_failure, r.first_failure_ref, r.jaccard, r.pressure_l2,
                     r.displacement_l2);
       csv += buf;
+      // The coupled runs' fracture statistics and the reference's; empty in other groups.
+      const bool coupled = r.group == "coupled";
+      const auto stat = [&](double v) { return "," + (coupled ? csv_number(v) : ""); };
+      const FractureStats &f = r.stats, &g = r.stats_ref;
+      csv += stat(f.anisotropy) + stat(g.anisotropy) + stat(f.principal_deg) +
+             stat(g.principal_deg) + stat(f.width) + stat(g.width) + stat(f.height) +
+             stat(g.height) + stat(f.episodes) + stat(g.episodes) + stat(f.clusters) +
+             stat(g.clusters) + "\n";
     }
     io::atomic_write_file(dir / "study.csv", csv);
   }
-  std::string md;
-  char buf[512];
-  for (const char* group : {"relaxation", "diffusion", "coupled"}) {
-    const bool coupled = std::string(group) == "coupled";
-    md += std::string("\n### ") + group + "\n\n";
-    md += coupled ? "| knob | setting | wall [s] | force evals | ADI steps | broken (ref) | first failure [s] (ref) | Jaccard | P L2 | u L2 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
-                  : "| knob | setting | wall [s] | force evals | ADI steps | error |\n|---|---|---:|---:|---:|---:|\n";
-    std::string measure;
-    for (const auto& r : rows) {
-      if (r.group != group) continue;
-      if (measure.empty() && r.knob != "reference") measure = r.error_measure;
-      if (coupled)
-        std::snprintf(buf, sizeof buf,
-                      "| %s | %s | %.3g | %.0f | %.0f | %.0f (%.0f) | %.4g (%.4g) | %.3f | %.2e | %.2e |\n",
+  // One Markdown table per group: its columns, and the row of a StudyRow.
+  struct Table {
+    const char* group;
+    const char* header;
+    std::string (*row)(const StudyRow&);
+  };
+  static const auto cells = [](const char* fmt, auto... v) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, fmt, v...);
+    return std::string(buf);
+  };
+  const Table tables[] = {
+      {"relaxation", "| knob | setting | wall [s] | force evals | error |\n|---|---|---:|---:|---:|\n",
+       [](const StudyRow& r) {
+         return cells("| %s | %s | %.3g | %.0f | %.2e |\n", r.knob.c_str(), r.setting.c_str(),
+                      r.wall_s, r.force_evaluations, r.error);
+       }},
+      {"diffusion", "| knob | setting | wall [s] | ADI steps | error |\n|---|---|---:|---:|---:|\n",
+       [](const StudyRow& r) {
+         return cells("| %s | %s | %.3g | %.0f | %.2e |\n", r.knob.c_str(), r.setting.c_str(),
+                      r.wall_s, r.adi_steps, r.error);
+       }},
+      {"elastic", "| scheme | tolerance | wall [s] | force evals | E error | nu error |\n|---|---|---:|---:|---:|---:|\n",
+       [](const StudyRow& r) {
+         return cells("| %s | %s | %.3g | %.0f | %s | %s |\n", r.knob.c_str(),
+                      r.setting.c_str(), r.wall_s, r.force_evaluations,
+                      md_error(r.young_error).c_str(), md_error(r.poisson_error).c_str());
+       }},
+      {"lithostatic", "| scheme | tolerance | wall [s] | force evals | sigma_v error | sigma_h/sigma_v error |\n|---|---|---:|---:|---:|---:|\n",
+       [](const StudyRow& r) {
+         return cells("| %s | %s | %.3g | %.0f | %s | %s |\n", r.knob.c_str(),
+                      r.setting.c_str(), r.wall_s, r.force_evaluations,
+                      md_error(r.sigma_v_error).c_str(), md_error(r.stress_ratio_error).c_str());
+       }},
+      {"coupled", "| knob | setting | wall [s] | force evals | ADI steps | broken (ref) | first failure [s] (ref) | Jaccard | P L2 | u L2 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+       [](const StudyRow& r) {
+         return cells("| %s | %s | %.3g | %.0f | %.0f | %.0f (%.0f) | %.4g (%.4g) | %.3f | %.2e | %.2e |\n",
                       r.knob.c_str(), r.setting.c_str(), r.wall_s, r.force_evaluations,
                       r.adi_steps, r.broken, r.broken_ref, r.first_failure, r.first_failure_ref,
                       r.jaccard, r.pressure_l2, r.displacement_l2);
-      else
-        std::snprintf(buf, sizeof buf, "| %s | %s | %.3g | %.0f | %.0f | %.2e |\n", r.knob.c_str(),
-                      r.setting.c_str(), r.wall_s, r.force_evaluations, r.adi_steps, r.error);
-      md += buf;
+       }},
+  };
+  std::string md;
+  for (const Table& t : tables) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const StudyRow& r) { return r.group == t.group; }))
+      continue;
+    md += std::string("\n### ") + t.group + "\n\n" + t.header;
+    std::string measure;
+    for (const auto& r : rows) {
+      if (r.group != t.group) continue;
+      if (measure.empty() && r.knob != "reference") measure = r.error_measure;
+      md += t.row(r);
     }
     md += "\nError: " + measure + ".\n";
   }
+  if (std::any_of(rows.begin(), rows.end(), [](const StudyRow& r) { return r.group == "coupled"; })) {
+    // The `analyze` statistics of each coupled run, the reference's in parentheses.
+    md += "\n### coupled: fracture statistics (`hydrofrac analyze`) vs reference\n\n"
+          "| knob | setting | anisotropy (ref) | direction [deg] (ref) | extent x × y [m] (ref) | episodes (ref) | clusters (ref) |\n"
+          "|---|---|---:|---:|---:|---:|---:|\n";
+    for (const auto& r : rows) {
+      if (r.group != "coupled") continue;
+      const FractureStats &f = r.stats, &g = r.stats_ref;
+      md += cells("| %s | %s | %.3f (%.3f) | %.0f (%.0f) | %.0f × %.0f (%.0f × %.0f) | %d (%d) | %d (%d) |\n",
+                  r.knob.c_str(), r.setting.c_str(), f.anisotropy, g.anisotropy, f.principal_deg,
+                  g.principal_deg, f.width, f.height, g.width, g.height,
+                  static_cast<int>(f.episodes), static_cast<int>(g.episodes),
+                  static_cast<int>(f.clusters), static_cast<int>(g.clusters));
+    }
+  }
+  md += "\nFloat vs double: not measured; the code offers no float path (hf::real is double).\n";
   io::atomic_write_file(dir / "study.md", md);
 
   // Error versus cost, one curve per knob.
@@ -422,12 +586,19 @@ std::string write_study(const fs::path& dir, const std::vector<StudyRow>& rows) 
        &StudyRow::force_evaluations, &StudyRow::error},
       {"diffusion", "diffusion.png", "ADI node updates (steps x nodes)", "pressure L2 error",
        &StudyRow::node_updates, &StudyRow::error},
+      {"elastic", "elastic.png", "force evaluations", "|E / E_2D - 1|",
+       &StudyRow::force_evaluations, &StudyRow::young_error},
+      {"lithostatic", "lithostatic.png", "force evaluations",
+       "max |sigma_v / (rho_eff g z) - 1|", &StudyRow::force_evaluations,
+       &StudyRow::sigma_v_error},
       {"coupled", "coupled_pressure.png", "wall time [s]", "pressure L2 difference vs reference",
        &StudyRow::wall_s, &StudyRow::pressure_l2},
       {"coupled", "coupled_cracks.png", "wall time [s]", "1 - Jaccard of broken springs",
        &StudyRow::wall_s, &StudyRow::error},
   };
   for (const Plot& pl : plots) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const StudyRow& r) { return r.group == pl.group; }))
+      continue;
     std::map<std::string, io::XySeries> by_knob;
     std::vector<std::string> order;
     for (const auto& r : rows) {
