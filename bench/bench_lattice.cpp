@@ -3,19 +3,20 @@
 // each reported against the roofline probe; and BENCH-R1 time to solution per scheme.
 //
 // Minimal memory traffic per item (neighbour positions assumed to hit cache; each bond's
-// data counted once per bond = 3 bonds per particle in the bulk; 6 incidences per particle):
+// data counted once per bond = 3 bonds per particle in the bulk; 6 incidences per particle;
+// the other end of an incidence comes from the bond's ends i, j):
 //   lattice_forces (fused gather), per particle: x, y, fext_x, fext_y, radius read (40 B),
-//     fx, fy written (16 B), inc.first (4 B), 6 incidences x (bond 4 + other 4 + sign 1) = 54 B,
-//     3 bonds x (rest 8 + k 8 + broken 1) = 51 B                                 -> 165 B.
+//     fx, fy written (16 B), inc.first (4 B), 6 incidences x bond 4 = 24 B,
+//     3 bonds x (i 4 + j 4 + rest 8 + k 8 + broken 1) = 75 B                     -> 159 B.
 //   bond_forces + gather_bond_forces (two passes), per particle:
 //     pass 1, 3 bonds x (i 4 + j 4 + rest 8 + k 8 + broken 1 + scale written 8) = 99 B;
-//     pass 2, first 4 + 6 x (bond 4 + other 4) + 3 bonds x scale 8 + x, y, radius, fext 40
+//     pass 2, first 4 + 6 x bond 4 + 3 bonds x (i 4 + j 4 + scale 8) + x, y, radius, fext 40
 //     + fx, fy written 16 = 132 B                                                -> 231 B.
-//   sor sweep (all colours), per particle: lattice_forces' 165 B + flags 1 + x, y written 16
-//                                                                                 -> 182 B.
-//   cg iteration, per particle: 2 force passes (2 x 165 B) + 2 line moves (2 x 48 B: x, y, dx,
+//   sor sweep (all colours), per particle: lattice_forces' 159 B + flags 1 + x, y written 16
+//                                                                                 -> 176 B.
+//   cg iteration, per particle: 2 force passes (2 x 159 B) + 2 line moves (2 x 48 B: x, y, dx,
 //     dy read, x, y written) + 4 dots F.d / F.z (4 x 33 B) + 2 residual maxima (2 x 17 B) +
-//     preconditioner (165 B - 16 + 16 z written) + direction update (48 B)      -> 805 B.
+//     preconditioner (159 B - 16 + 16 z written) + direction update (48 B)      -> 787 B.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -58,7 +59,7 @@ void BM_lattice_forces(benchmark::State& state) {
     lattice_forces(Threads{}, p, b, inc, Walls{}, BodyForce{});
     benchmark::ClobberMemory();
   }
-  hfbench::report_bandwidth(state, p.n, 165.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, 159.0, probe_size(p.n), threads);
 }
 BENCHMARK(BM_lattice_forces)
     ->ArgNames({"nx", "threads"})
@@ -77,7 +78,7 @@ void BM_bond_forces_two_pass(benchmark::State& state) {
   std::vector<real> scale(b.n);
   for (auto _ : state) {
     bond_forces(Threads{}, p, b, scale.data());
-    gather_bond_forces(Threads{}, p, inc, scale.data(), Walls{}, BodyForce{});
+    gather_bond_forces(Threads{}, p, b, inc, scale.data(), Walls{}, BodyForce{});
     benchmark::ClobberMemory();
   }
   hfbench::report_bandwidth(state, p.n, 231.0, probe_size(p.n), threads);
@@ -106,7 +107,7 @@ void BM_sor_sweep(benchmark::State& state) {
                                        1.1, 0.1));
     benchmark::DoNotOptimize(d);
   }
-  hfbench::report_bandwidth(state, p.n, 182.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, 176.0, probe_size(p.n), threads);
 }
 BENCHMARK(BM_sor_sweep)
     ->ArgNames({"nx", "threads"})
@@ -143,7 +144,7 @@ void BM_cg_iteration(benchmark::State& state) {
     sign = -sign;
     benchmark::DoNotOptimize(acc);
   }
-  hfbench::report_bandwidth(state, p.n, 805.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, 787.0, probe_size(p.n), threads);
 }
 BENCHMARK(BM_cg_iteration)
     ->ArgNames({"nx", "threads"})

@@ -9,6 +9,7 @@ namespace hf {
 
 Colouring colour_bond_graph(const BondStore& bonds, index_t n) {
   const IncidenceView inc = bonds.incidence();
+  const BondView ends{.i = bonds.i.data(), .j = bonds.j.data(), .n = bonds.size()};
   if (inc.n != n)
     throw std::invalid_argument("colour_bond_graph: build the bond incidence for these particles first");
   Colouring c;
@@ -27,7 +28,7 @@ Colouring colour_bond_graph(const BondStore& bonds, index_t n) {
     heap.erase(heap.begin());
     used.assign(used.size(), 0);
     for (index_t k = inc.first[q]; k < inc.first[q + 1]; ++k) {
-      const index_t oc = c.colour[inc.other[k]];
+      const index_t oc = c.colour[other_end(ends, inc.bond[k], q)];
       if (oc >= 0) {
         if (static_cast<std::size_t>(oc) >= used.size()) used.resize(oc + 1, 0);
         used[oc] = 1;
@@ -38,7 +39,7 @@ Colouring colour_bond_graph(const BondStore& bonds, index_t n) {
     c.colour[q] = col;
     if (col + 1 > c.colours) c.colours = col + 1;
     for (index_t k = inc.first[q]; k < inc.first[q + 1]; ++k) {
-      const index_t o = inc.other[k];
+      const index_t o = other_end(ends, inc.bond[k], q);
       if (c.colour[o] >= 0 || o == q) continue;
       const bool fresh = col >= 64 || !(seen_mask[o] & (std::uint64_t{1} << col));
       if (!fresh) continue;

@@ -29,14 +29,10 @@ void BondStore::build_incidence(index_t n_particles) {
   for (std::size_t p = 0; p < n; ++p) inc_first[p + 1] += inc_first[p];
   const auto m = static_cast<std::size_t>(inc_first[n]);
   inc_bond.assign(m, 0);
-  inc_other.assign(m, 0);
-  inc_sign.assign(m, 0);
   std::vector<index_t> fill(inc_first.begin(), inc_first.end() - 1);
   for (index_t e = 0; e < size(); ++e) {  // increasing e: each list ends up sorted by bond
-    const index_t ci = fill[static_cast<std::size_t>(i[e])]++;
-    inc_bond[ci] = e, inc_other[ci] = j[e], inc_sign[ci] = +1;
-    const index_t cj = fill[static_cast<std::size_t>(j[e])]++;
-    inc_bond[cj] = e, inc_other[cj] = i[e], inc_sign[cj] = -1;
+    inc_bond[fill[static_cast<std::size_t>(i[e])]++] = e;
+    inc_bond[fill[static_cast<std::size_t>(j[e])]++] = e;
   }
 }
 
@@ -45,7 +41,7 @@ BondView BondStore::view() {
 }
 
 IncidenceView BondStore::incidence() const {
-  return {inc_first.data(), inc_bond.data(), inc_other.data(), inc_sign.data(),
+  return {inc_first.data(), inc_bond.data(),
           inc_first.empty() ? 0 : static_cast<index_t>(inc_first.size() - 1)};
 }
 

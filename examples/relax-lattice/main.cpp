@@ -41,18 +41,15 @@ int main() {
   std::vector<std::uint8_t> broken(nb, 0);
 
   // CSR incidence (each particle's bonds, in a fixed order) into our own arrays.
-  std::vector<index_t> first(n + 1), inc_bond(2 * nb), inc_other(2 * nb);
-  std::vector<std::int8_t> sign(2 * nb);
-  if (!hf::build_incidence(n, bi.data(), bj.data(), nb, first.data(), inc_bond.data(),
-                           inc_other.data(), sign.data()))
-    return 2;
+  std::vector<index_t> first(n + 1), inc_bond(2 * nb);
+  if (!hf::build_incidence(n, bi.data(), bj.data(), nb, first.data(), inc_bond.data())) return 2;
 
   hf::ParticleView p{};
   p.x = x.data(); p.y = y.data(); p.radius = radius.data();
   p.fx = fx.data(); p.fy = fy.data(); p.flags = flags.data(); p.n = n;
   hf::BondView b{bi.data(), bj.data(), rest.data(), stiff.data(), strength.data(),
                  broken.data(), nb};
-  hf::IncidenceView inc{first.data(), inc_bond.data(), inc_other.data(), sign.data(), n};
+  hf::IncidenceView inc{first.data(), inc_bond.data(), n};
 
   // Walls touching the bottom and top rows; the top wall pushes down by 0.1 % of the height.
   const double height = (ny - 1) * h_row, shift = 1e-3 * height;

@@ -72,8 +72,7 @@ TEST(Checkpoint, RoundTripIsBitIdentical) {
               same_bits(b.broken, c.broken));
   BondStore c2 = c;
   c2.build_incidence(q.size());
-  EXPECT_TRUE(same_bits(b.inc_first, c2.inc_first) && same_bits(b.inc_bond, c2.inc_bond) &&
-              same_bits(b.inc_sign, c2.inc_sign));
+  EXPECT_TRUE(same_bits(b.inc_first, c2.inc_first) && same_bits(b.inc_bond, c2.inc_bond));
   const PressureGrid g = load_grid(r, "grid");
   EXPECT_EQ(g.nx(), s.grid.nx());
   EXPECT_EQ(g.ny(), s.grid.ny());

@@ -152,8 +152,7 @@ TEST(EmbedAdiStep, CheckNamesBadArguments) {
 struct UserLattice {
   std::vector<double> x, y, r, fx, fy, fext_x, fext_y, rest, k, strength;
   std::vector<std::uint8_t> flags, broken;
-  std::vector<index_t> bi, bj, first, bond, other;
-  std::vector<std::int8_t> sign;
+  std::vector<index_t> bi, bj, first, bond;
   std::vector<double> scratch;
   explicit UserLattice(const Lattice& L) {
     const auto& p = L.particles;
@@ -162,9 +161,8 @@ struct UserLattice {
     flags = p.flags; rest = b.rest; k = b.k; strength = b.strength; broken = b.broken;
     bi = b.i; bj = b.j;
     const auto n = static_cast<index_t>(x.size()), nb = static_cast<index_t>(bi.size());
-    first.resize(n + 1); bond.resize(2 * nb); other.resize(2 * nb); sign.resize(2 * nb);
-    EXPECT_TRUE(build_incidence(n, bi.data(), bj.data(), nb, first.data(), bond.data(),
-                                other.data(), sign.data()));
+    first.resize(n + 1); bond.resize(2 * nb);
+    EXPECT_TRUE(build_incidence(n, bi.data(), bj.data(), nb, first.data(), bond.data()));
     scratch.assign(relax_scratch_size(n, nb), 0);
   }
   index_t n() const { return static_cast<index_t>(x.size()); }
@@ -176,7 +174,7 @@ struct UserLattice {
     return p;
   }
   BondView bv() { return {bi.data(), bj.data(), rest.data(), k.data(), strength.data(), broken.data(), nb()}; }
-  IncidenceView iv() { return {first.data(), bond.data(), other.data(), sign.data(), n()}; }
+  IncidenceView iv() { return {first.data(), bond.data(), n()}; }
   RelaxScratch sv() { return relax_scratch(scratch.data(), n(), nb()); }
 };
 
@@ -200,14 +198,9 @@ TEST(EmbedRelax, BuildIncidenceMatchesBondStore) {
   const IncidenceView a = u.iv(), b = L.bonds.incidence();
   ASSERT_EQ(a.n, b.n);
   for (index_t q = 0; q <= a.n; ++q) ASSERT_EQ(a.first[q], b.first[q]);
-  for (index_t c = 0; c < a.first[a.n]; ++c) {
-    ASSERT_EQ(a.bond[c], b.bond[c]);
-    ASSERT_EQ(a.other[c], b.other[c]);
-    ASSERT_EQ(a.sign[c], b.sign[c]);
-  }
-  index_t bad_j[1] = {99}, ok_i[1] = {0}, f[3], bo[2], ot[2];
-  std::int8_t sg[2];
-  EXPECT_FALSE(build_incidence(2, ok_i, bad_j, 1, f, bo, ot, sg));
+  for (index_t c = 0; c < a.first[a.n]; ++c) ASSERT_EQ(a.bond[c], b.bond[c]);
+  index_t bad_j[1] = {99}, ok_i[1] = {0}, f[3], bo[2];
+  EXPECT_FALSE(build_incidence(2, ok_i, bad_j, 1, f, bo));
 }
 
 // The same relaxation through Mechanics and through the kernel driver on copied arrays.

@@ -51,20 +51,16 @@ TEST(LatticeBuilder, InteriorParticlesHaveSixNeighboursAndAllRestLengthsAreA) {
 }
 
 TEST(LatticeBuilder, IncidenceIsConsistentWithBonds) {
-  const Lattice L = lattice_in_box(13, 1.0, 1.0);
+  Lattice L = lattice_in_box(13, 1.0, 1.0);
   const auto inc = L.bonds.incidence();
+  const auto b = L.bonds.view();
   EXPECT_EQ(inc.first[inc.n], 2 * L.bonds.size());
   for (index_t q = 0; q < inc.n; ++q) {
     for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
       const index_t e = inc.bond[c];
       if (c > inc.first[q]) EXPECT_LT(inc.bond[c - 1], e);  // fixed order: by bond index
-      if (inc.sign[c] > 0) {
-        EXPECT_EQ(L.bonds.i[e], q);
-        EXPECT_EQ(L.bonds.j[e], inc.other[c]);
-      } else {
-        EXPECT_EQ(L.bonds.j[e], q);
-        EXPECT_EQ(L.bonds.i[e], inc.other[c]);
-      }
+      EXPECT_TRUE(b.i[e] == q || b.j[e] == q) << q << " " << e;
+      EXPECT_EQ(other_end(b, e, q), b.i[e] == q ? b.j[e] : b.i[e]);
     }
   }
 }

@@ -110,7 +110,7 @@ TEST(LatticeForces, MatchSerialReferenceAndAreThreadIndependent) {
     // (FMA contraction differs between the two forms), and is itself thread-independent
     std::vector<real> scale(L.bonds.size());
     bond_forces(Threads{0}, p, L.bonds.view(), scale.data());
-    gather_bond_forces(Threads{0}, p, L.bonds.incidence(), scale.data(), w, g);
+    gather_bond_forces(Threads{0}, p, L.bonds.view(), L.bonds.incidence(), scale.data(), w, g);
     std::vector<real> tx = L.particles.fx, ty = L.particles.fy;
     for (index_t q = 0; q < p.n; ++q) {
       ASSERT_NEAR(tx[q], sx[q], 1e-14 * (1 + std::fabs(sx[q]))) << "two-pass " << q;

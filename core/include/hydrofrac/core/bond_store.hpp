@@ -25,8 +25,7 @@ class BondStore {
   std::vector<real> rest, k, strength;
   std::vector<std::uint8_t> broken;
 
-  std::vector<index_t> inc_first, inc_bond, inc_other;
-  std::vector<std::int8_t> inc_sign;
+  std::vector<index_t> inc_first, inc_bond;
 };
 
 }  // namespace hf

@@ -77,7 +77,7 @@ inline ParticleForce<T> particle_force_at(ParticleViewT<T> p, BondViewT<T> b, In
                                           WallsT<T> w, BodyForceT<T> g, index_t q, T xq, T yq) {
   T fx = 0, fy = 0, ks = 0;
   for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-    const index_t e = inc.bond[c], o = inc.other[c];
+    const index_t e = inc.bond[c], o = other_end(b, e, q);
     const T dx = p.x[o] - xq, dy = p.y[o] - yq;
     const T len = std::sqrt(dx * dx + dy * dy);
     const bool broken = b.broken[e] != 0;
@@ -128,14 +128,14 @@ void bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, T* scale) {
 // scale[e] (x_other - x_q), + walls + body force + external force. The two ends of a bond
 // get exactly opposite forces (the difference of positions is antisymmetric).
 template <class Space, class T>
-void gather_bond_forces(Space s, ParticleViewT<T> p, IncidenceView inc, const T* scale,
-                        WallsT<T> w, BodyForceT<T> g) {
+void gather_bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                        const T* scale, WallsT<T> w, BodyForceT<T> g) {
   parallel_for(s, p.n, [=](index_t q) {
     T fx = 0, fy = 0, kx = 0, ky = 0;
     const T xq = p.x[q], yq = p.y[q];
     for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-      const T sc = scale[inc.bond[c]];
-      const index_t o = inc.other[c];
+      const index_t e = inc.bond[c], o = other_end(b, e, q);
+      const T sc = scale[e];
       fx += sc * (p.x[o] - xq);
       fy += sc * (p.y[o] - yq);
     }

@@ -47,7 +47,7 @@ inline StressSum<T> particle_stress_sum(ParticleViewT<T> p, BondViewT<T> b, Inci
   T sxx = 0, syy = 0, sxy = 0;
   const T xq = p.x[q], yq = p.y[q];
   for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-    const index_t e = inc.bond[c], o = inc.other[c];
+    const index_t e = inc.bond[c], o = other_end(b, e, q);
     const T dx = p.x[o] - xq, dy = p.y[o] - yq;
     const T len = std::sqrt(dx * dx + dy * dy);
     const T f = bond_tension(len, b.rest[e], b.k[e], b.broken[e] != 0);

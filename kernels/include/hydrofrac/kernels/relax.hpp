@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
@@ -88,7 +87,7 @@ template <class Space, class T>
 T net_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
              BodyForceT<T> g, RelaxScratchT<T> scratch) {
   bond_forces(s, p, b, scratch.bond_scale);
-  gather_bond_forces(s, p, inc, scratch.bond_scale, w, g);
+  gather_bond_forces(s, p, b, inc, scratch.bond_scale, w, g);
   return max_free_force(s, p);
 }
 
@@ -221,12 +220,11 @@ RelaxResultT<T> relax_sor(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidenc
 }
 
 // CSR incidence of a bond list (the layout IncidenceView describes), serial, into caller
-// arrays: first[n_particles + 1], bond/other/sign[2 * n_bonds]. Each particle's list is in
-// increasing bond order (as core's BondStore::build_incidence). Returns false (arrays
-// unspecified) if a bond end lies outside [0, n_particles).
+// arrays: first[n_particles + 1], bond[2 * n_bonds]. Each particle's list is in increasing
+// bond order (as core's BondStore::build_incidence). Returns false (arrays unspecified) if a
+// bond end lies outside [0, n_particles).
 inline bool build_incidence(index_t n_particles, const index_t* bi, const index_t* bj,
-                            index_t n_bonds, index_t* first, index_t* bond, index_t* other,
-                            std::int8_t* sign) {
+                            index_t n_bonds, index_t* first, index_t* bond) {
   for (index_t q = 0; q <= n_particles; ++q) first[q] = 0;
   for (index_t e = 0; e < n_bonds; ++e) {
     if (bi[e] < 0 || bi[e] >= n_particles || bj[e] < 0 || bj[e] >= n_particles) return false;
@@ -236,10 +234,8 @@ inline bool build_incidence(index_t n_particles, const index_t* bi, const index_
   for (index_t q = 0; q < n_particles; ++q) first[q + 1] += first[q];
   // Fill by bumping first[q] (the start of q's list), then shift back.
   for (index_t e = 0; e < n_bonds; ++e) {
-    const index_t ci = first[bi[e]]++;
-    bond[ci] = e, other[ci] = bj[e], sign[ci] = +1;
-    const index_t cj = first[bj[e]]++;
-    bond[cj] = e, other[cj] = bi[e], sign[cj] = -1;
+    bond[first[bi[e]]++] = e;
+    bond[first[bj[e]]++] = e;
   }
   for (index_t q = n_particles; q > 0; --q) first[q] = first[q - 1];
   first[0] = 0;

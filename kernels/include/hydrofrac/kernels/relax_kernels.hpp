@@ -91,7 +91,7 @@ T precondition(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, W
         T ks = 0;
         const T xq = p.x[q], yq = p.y[q];
         for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-          const index_t e = inc.bond[c], o = inc.other[c];
+          const index_t e = inc.bond[c], o = other_end(b, e, q);
           if (!b.broken[e]) {
             ks += b.k[e];
           } else {

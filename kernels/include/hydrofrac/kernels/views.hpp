@@ -40,14 +40,18 @@ struct BondViewT {
 };
 using BondView = BondViewT<real>;
 
-// Each particle's bonds in a fixed (CSR) order, for owner-computes gathers:
-// entries first[p] .. first[p+1]-1 name bond[c], the other end other[c], and sign[c] = +1
-// when p is the bond's end i (force on p = +f along i->j), -1 when p is end j.
+// The end of bond e that is not particle q (q must be one of its ends).
+template <class T>
+inline index_t other_end(BondViewT<T> b, index_t e, index_t q) {
+  return b.i[e] ^ b.j[e] ^ q;
+}
+
+// Each particle's bonds in a fixed (CSR) order, for owner-computes gathers: entries
+// first[p] .. first[p+1]-1 name bond[c], in increasing bond index; the other end of a bond
+// comes from the bond's ends (other_end).
 struct IncidenceView {
   const index_t* first = nullptr;  // n_particles + 1 offsets
-  const index_t* bond = nullptr;
-  const index_t* other = nullptr;
-  const std::int8_t* sign = nullptr;
+  const index_t* bond = nullptr;   // 2 * n_bonds entries
   index_t n = 0;                   // number of particles
 };
 
