@@ -17,9 +17,11 @@
 //                                                                                 -> 176 B;
 //     sor colour sweep: the same 176 B per member of the colour (its neighbours' positions
 //     are the other colours' and assumed to hit cache).
-//   cg iteration, per particle: 2 force passes (2 x 159 B) + 2 line moves (2 x 48 B: x, y, dx,
-//     dy read, x, y written) + 4 dots F.d / F.z (4 x 33 B) + 2 residual maxima (2 x 17 B) +
-//     preconditioner (159 B - 16 + 16 z written) + direction update (48 B)      -> 787 B.
+//   cg iteration, per particle: 2 line moves (2 x 48 B: x, y, dx, dy read, x, y written) +
+//     2 two-pass force evaluations with max |F| and F . d (2 x (231 + dx, dy 16 + flags 1)) +
+//     preconditioner (fx, fy, old z, flags, x, y, radius 57 B + first 4 + 6 x bond 4 +
+//     3 bonds x (i 4 + j 4 + k 8 + broken 1) + new z written 16 = 152 B) + direction update
+//     (z 16 + d read and written 32 + fx, fy 16 + flags 1 = 65 B)             -> 809 B.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -140,8 +142,9 @@ void BM_sor_colour_sweep(benchmark::State& state) {
 }
 BENCHMARK(BM_sor_colour_sweep)->Apply(lattice_sizes);
 
-// The kernel sequence of one CG iteration (two force passes of the secant line search,
-// dots, preconditioner, direction update), as Mechanics::relax_cg runs it.
+// The kernel sequence of one CG iteration as relax_cg runs it: two line moves, each followed
+// by a two-pass force evaluation that also reduces max |F| and F . d, the preconditioner
+// (with both Polak-Ribiere dots) and the direction update (with F . d).
 void BM_cg_iteration(benchmark::State& state) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
@@ -151,25 +154,27 @@ void BM_cg_iteration(benchmark::State& state) {
   const auto b = r.lattice.bonds.view();
   const auto inc = r.lattice.bonds.incidence();
   const Threads sp{};
-  std::vector<real> zx(p.n), zy(p.n), dx(p.n), dy(p.n);
+  std::vector<real> zx(p.n), zy(p.n), dx(p.n), dy(p.n), scale(b.n);
   lattice_forces(sp, p, b, inc, Walls{}, BodyForce{});
   precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data());
-  update_direction(sp, p.n, zx.data(), zy.data(), 0.0, dx.data(), dy.data());
+  update_direction(sp, p, zx.data(), zy.data(), 0.0, dx.data(), dy.data());
   real sign = 1;
   for (auto _ : state) {
-    real acc = force_dot(sp, p, dx.data(), dy.data());
+    real acc = 0;
     for (int k = 0; k < 2; ++k) {
       move_along(sp, p, dx.data(), dy.data(), 1e-9 * sign);
-      lattice_forces(sp, p, b, inc, Walls{}, BodyForce{});
-      acc += force_dot(sp, p, dx.data(), dy.data()) + max_free_force(sp, p);
+      bond_forces(sp, p, b, scale.data());
+      const MaxDot<real> m = gather_bond_forces_max_dot(sp, p, b, inc, scale.data(), Walls{},
+                                                        BodyForce{}, dx.data(), dy.data());
+      acc += m.max + m.dot;
     }
-    acc += force_dot(sp, p, zx.data(), zy.data());
-    acc += precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data());
-    acc += update_direction(sp, p.n, zx.data(), zy.data(), 0.5, dx.data(), dy.data());
+    const PreconditionDots<real> pd = precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data());
+    acc += pd.new_z + pd.old_z;
+    acc += update_direction(sp, p, zx.data(), zy.data(), 0.5, dx.data(), dy.data()).dot;
     sign = -sign;
     benchmark::DoNotOptimize(acc);
   }
-  hfbench::report_bandwidth(state, p.n, 787.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, 809.0, probe_size(p.n), threads);
 }
 BENCHMARK(BM_cg_iteration)->Apply(lattice_sizes);
 

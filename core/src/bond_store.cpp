@@ -12,7 +12,7 @@ index_t BondStore::add(index_t a, index_t b, real rest_length, real stiffness, r
   j.push_back(b);
   rest.push_back(rest_length);
   k.push_back(stiffness);
-  strength.push_back(strength_);
+  strength.push_back(static_cast<float>(strength_));
   broken.push_back(0);
   return size() - 1;
 }

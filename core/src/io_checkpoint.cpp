@@ -78,7 +78,7 @@ BondStore load_bonds(const CheckpointReader& r, const std::string& g, index_t n_
   b.j = r.array<index_t>(g + "/j");
   b.rest = r.array<real>(g + "/rest");
   b.k = r.array<real>(g + "/k");
-  b.strength = r.array<real>(g + "/strength");
+  b.strength = r.array<float>(g + "/strength");
   b.broken = r.array<std::uint8_t>(g + "/broken");
   const auto n = b.i.size();
   if (b.j.size() != n || b.rest.size() != n || b.k.size() != n || b.strength.size() != n ||

@@ -46,7 +46,8 @@ Lattice build_lattice(const LatticeSpec& spec) {
   auto& b = L.bonds;
   const std::size_t nb = static_cast<std::size_t>(ny) * (nx - 1) +
                          static_cast<std::size_t>(ny - 1) * (2 * nx - 1);
-  for (auto* v : {&b.rest, &b.k, &b.strength}) v->reserve(nb);
+  for (auto* v : {&b.rest, &b.k}) v->reserve(nb);
+  b.strength.reserve(nb);
   b.i.reserve(nb);
   b.j.reserve(nb);
   b.broken.reserve(nb);

@@ -143,7 +143,7 @@ void Simulation::build_mechanics() {
         for (index_t e = 0; e < b.size(); ++e)
           if (in_band(p.y[b.i[e]], l) && in_band(p.y[b.j[e]], l)) b.strength[e] *= l.strength_factor;
   } else {
-    for (auto& s : lattice_.bonds.strength) s = std::numeric_limits<real>::infinity();
+    for (auto& s : lattice_.bonds.strength) s = std::numeric_limits<float>::infinity();
   }
   const real rate = scene_.loading.strain_rate;
   switch (scene_.loading.mode) {

@@ -67,7 +67,7 @@ void assign_strengths(BondStore& bonds, const StrengthDisorder& d, StrengthRng& 
       do f = d.mean + d.sigma * rng.normal();
       while (!(f > 0));
     }
-    bonds.strength[e] = f;
+    bonds.strength[e] = static_cast<float>(f);
   }
 }
 

@@ -37,7 +37,8 @@ int main() {
         if (c >= 0 && c < nx) bond(p, (j + 1) * nx + c);
     }
   const auto nb = static_cast<index_t>(bi.size());
-  std::vector<double> rest(nb, a), stiff(nb, k), strength(nb, 1e300);
+  std::vector<double> rest(nb, a), stiff(nb, k);
+  std::vector<float> strength(nb, 1e30f);  // tensile strengths (float, as hf::BondView takes)
   std::vector<std::uint8_t> broken(nb, 0);
 
   // CSR incidence (each particle's bonds, in a fixed order) into our own arrays.

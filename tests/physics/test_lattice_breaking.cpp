@@ -62,15 +62,16 @@ real distance_to_tip(const Plate& P, real x, real y) {
 // Strength chosen from the elastic solution: above every far-field tension, below the tips'.
 real pick_strength(real strain, real* tip_over_far) {
   Plate P = make_plate(strain);
+  std::fill(P.L.bonds.strength.begin(), P.L.bonds.strength.end(), 1.0f);  // ratio = tension
   MechanicsParams mp;
   mp.tolerance = 1e-10;
   Mechanics m(P.L.particles, P.L.bonds, mp);
   EXPECT_TRUE(m.relax().converged);
-  const auto& ratio = m.strength_ratios();  // strength 1e300: proportional to tension
+  const auto& ratio = m.strength_ratios();
   real far = 0, tip = 0;
   const auto& p = P.L.particles;
   for (index_t e = 0; e < P.L.bonds.size(); ++e) {
-    const real t = ratio[e] * P.L.bonds.strength[e];
+    const real t = ratio[e];
     const real mx = 0.5 * (p.x[P.L.bonds.i[e]] + p.x[P.L.bonds.j[e]]);
     const real my = 0.5 * (p.y[P.L.bonds.i[e]] + p.y[P.L.bonds.j[e]]);
     if (distance_to_tip(P, mx, my) > 8) far = std::max(far, t);

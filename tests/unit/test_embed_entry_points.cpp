@@ -150,7 +150,8 @@ TEST(EmbedAdiStep, CheckNamesBadArguments) {
 
 // A user's lattice as plain arrays (copied from the builder), compressed by two walls.
 struct UserLattice {
-  std::vector<double> x, y, r, fx, fy, fext_x, fext_y, rest, k, strength;
+  std::vector<double> x, y, r, fx, fy, fext_x, fext_y, rest, k;
+  std::vector<float> strength;
   std::vector<std::uint8_t> flags, broken;
   std::vector<index_t> bi, bj, first, bond;
   std::vector<double> scratch;

@@ -335,7 +335,7 @@ TEST(Validation, BadParametersAreRefusedWithTheirName) {
   d.distribution = StrengthDistribution::normal;
   d.sigma = -1;
   expect_refused([&] { ok.assign_strengths(d); }, "sigma");
-  EXPECT_EQ(L.bonds.strength[0], 1e300);  // nothing was drawn
+  EXPECT_EQ(L.bonds.strength[0], static_cast<float>(1e300));  // nothing was drawn (inf)
 }
 
 TEST(MechanicsApi, StiffnessFromYoungsModulusIsEq1) {

@@ -22,7 +22,8 @@ class BondStore {
   IncidenceView incidence() const;
 
   std::vector<index_t> i, j;
-  std::vector<real> rest, k, strength;
+  std::vector<real> rest, k;
+  std::vector<float> strength;  // f_c [N/m] (float: see BondViewT)
   std::vector<std::uint8_t> broken;
 
   std::vector<index_t> inc_first, inc_bond;

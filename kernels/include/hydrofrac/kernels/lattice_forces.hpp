@@ -124,29 +124,63 @@ void bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, T* scale) {
   });
 }
 
-// Second pass: p.fx, p.fy <- sum over the particle's bonds (fixed CSR order) of
+// Second pass for particle q: p.fx, p.fy <- sum over its bonds (fixed CSR order) of
 // scale[e] (x_other - x_q), + walls + body force + external force. The two ends of a bond
 // get exactly opposite forces (the difference of positions is antisymmetric).
+template <class T>
+inline void gather_particle_force(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                                  const T* scale, const WallsT<T>& w, BodyForceT<T> g,
+                                  index_t q) {
+  T fx = 0, fy = 0, kx = 0, ky = 0;
+  const T xq = p.x[q], yq = p.y[q];
+  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
+    const index_t e = inc.bond[c], o = other_end(b, e, q);
+    const T sc = scale[e];
+    fx += sc * (p.x[o] - xq);
+    fy += sc * (p.y[o] - yq);
+  }
+  add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
+  fx += g.fx;
+  fy += g.fy;
+  if (p.fext_x) fx += p.fext_x[q];
+  if (p.fext_y) fy += p.fext_y[q];
+  p.fx[q] = fx;
+  p.fy[q] = fy;
+}
+
 template <class Space, class T>
 void gather_bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                         const T* scale, WallsT<T> w, BodyForceT<T> g) {
-  parallel_for(s, p.n, [=](index_t q) {
-    T fx = 0, fy = 0, kx = 0, ky = 0;
-    const T xq = p.x[q], yq = p.y[q];
-    for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-      const index_t e = inc.bond[c], o = other_end(b, e, q);
-      const T sc = scale[e];
-      fx += sc * (p.x[o] - xq);
-      fy += sc * (p.y[o] - yq);
-    }
-    add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
-    fx += g.fx;
-    fy += g.fy;
-    if (p.fext_x) fx += p.fext_x[q];
-    if (p.fext_y) fy += p.fext_y[q];
-    p.fx[q] = fx;
-    p.fy[q] = fy;
-  });
+  parallel_for(s, p.n, [=](index_t q) { gather_particle_force(p, b, inc, scale, w, g, q); });
+}
+
+// A largest component and a dot product over free particles, reduced together.
+template <class T>
+struct MaxDot {
+  T max = 0, dot = 0;
+};
+struct MaxDotJoin {
+  template <class T>
+  constexpr MaxDot<T> operator()(MaxDot<T> a, MaxDot<T> c) const {
+    return {a.max < c.max ? c.max : a.max, a.dot + c.dot};
+  }
+};
+
+// gather_bond_forces fused with max_free_force and F . d on the new forces (d may be null:
+// dot = 0): the same values as the separate passes, in one.
+template <class Space, class T>
+MaxDot<T> gather_bond_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b,
+                                          IncidenceView inc, const T* scale, WallsT<T> w,
+                                          BodyForceT<T> g, const T* dx, const T* dy) {
+  return parallel_reduce(
+      s, p.n,
+      [=](index_t q) {
+        gather_particle_force(p, b, inc, scale, w, g, q);
+        if (p.flags && (p.flags[q] & particle_fixed)) return MaxDot<T>{};
+        const T ax = std::fabs(p.fx[q]), ay = std::fabs(p.fy[q]);
+        return MaxDot<T>{ax < ay ? ay : ax, dx ? p.fx[q] * dx[q] + p.fy[q] * dy[q] : T(0)};
+      },
+      MaxDot<T>{}, MaxDotJoin{});
 }
 
 // Tension over strength of every bond: ratio[e] = tension / strength for intact bonds

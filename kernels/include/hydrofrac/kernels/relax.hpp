@@ -82,13 +82,20 @@ struct ColouringView {
 };
 
 // Net force into p.fx, p.fy (two owner-computes passes: per bond, then the per-particle CSR
-// gather; same bits on any thread count). Returns max |F| over free particles [N/m].
+// gather, which also reduces max |F| and F . d; same bits on any thread count). Returns
+// max |F| over free particles [N/m] and, with a direction d (else null), F . d.
+template <class Space, class T>
+MaxDot<T> net_forces_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                         WallsT<T> w, BodyForceT<T> g, RelaxScratchT<T> scratch, const T* dx,
+                         const T* dy) {
+  bond_forces(s, p, b, scratch.bond_scale);
+  return gather_bond_forces_max_dot(s, p, b, inc, scratch.bond_scale, w, g, dx, dy);
+}
 template <class Space, class T>
 T net_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
              BodyForceT<T> g, RelaxScratchT<T> scratch) {
-  bond_forces(s, p, b, scratch.bond_scale);
-  gather_bond_forces(s, p, b, inc, scratch.bond_scale, w, g);
-  return max_free_force(s, p);
+  return net_forces_dot(s, p, b, inc, w, g, scratch, static_cast<const T*>(nullptr),
+                        static_cast<const T*>(nullptr)).max;
 }
 
 // Polak-Ribiere (PR+) nonlinear conjugate gradients on the true energy, Jacobi
@@ -99,36 +106,40 @@ RelaxResultT<T> relax_cg(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidence
                          WallsT<T> w, BodyForceT<T> g, const RelaxParamsT<T>& prm,
                          RelaxScratchT<T> scr) {
   RelaxResultT<T> r;
-  const index_t n = p.n;
   T* zx = scr.zx;
   T* zy = scr.zy;
   T* dx = scr.dx;
   T* dy = scr.dy;
-  auto forces = [&] { return net_forces(sp, p, b, inc, w, g, scr) / prm.force_scale; };
-  r.residual = r.initial_residual = forces();
+  // Forces at the current positions: max |F| / force_scale and F . d.
+  auto forces = [&](const T* ddx, const T* ddy) {
+    MaxDot<T> m = net_forces_dot(sp, p, b, inc, w, g, scr, ddx, ddy);
+    m.max /= prm.force_scale;
+    return m;
+  };
+  r.residual = r.initial_residual = forces(nullptr, nullptr).max;
   r.force_evaluations = 1;
   if (r.residual <= prm.tolerance) {
     r.converged = true;
     return r;
   }
-  T rz = precondition(sp, p, b, inc, w, prm.kmin, zx, zy);
-  T dmax = update_direction(sp, n, zx, zy, T(0), dx, dy);
+  T rz = precondition(sp, p, b, inc, w, prm.kmin, zx, zy).new_z;
+  MaxDot<T> dir = update_direction(sp, p, zx, zy, T(0), dx, dy);  // .dot = F . d
   T alpha_prev = T(1);
   for (index_t it = 1; it <= prm.max_iterations; ++it) {
     r.iterations = it;
-    T phi0 = -force_dot(sp, p, dx, dy);
+    T phi0 = -dir.dot;
     if (!(phi0 < T(0))) {  // not a descent direction: restart along z
-      dmax = update_direction(sp, n, zx, zy, T(0), dx, dy);
+      dir = update_direction(sp, p, zx, zy, T(0), dx, dy);
       phi0 = -rz;
     }
+    const T dmax = dir.max;
     if (dmax == T(0)) break;
     // On a quadratic energy the first secant is exact.
     const T amax = prm.line_cap / dmax;
     const T sigma = std::min(alpha_prev, amax);
     move_along(sp, p, dx, dy, sigma);
-    forces();
+    const T phis = -forces(dx, dy).dot;
     ++r.force_evaluations;
-    const T phis = -force_dot(sp, p, dx, dy);
     T lo_a = 0, lo_p = phi0, hi_a = 0, hi_p = 0;
     bool has_hi = false;
     if (phis > T(0)) {
@@ -142,10 +153,11 @@ RelaxResultT<T> relax_cg(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidence
     for (int ls = 0;; ++ls) {
       move_along(sp, p, dx, dy, alpha - at);
       at = alpha;
-      r.residual = forces();
+      const MaxDot<T> fa = forces(dx, dy);
+      r.residual = fa.max;
       ++r.force_evaluations;
       if (ls >= 8) break;
-      const T pa = -force_dot(sp, p, dx, dy);
+      const T pa = -fa.dot;
       if (std::fabs(pa) <= T(0.3) * std::fabs(phi0)) break;
       if (pa > T(0)) {
         hi_a = alpha, hi_p = pa, has_hi = true;
@@ -170,11 +182,10 @@ RelaxResultT<T> relax_cg(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidence
       r.converged = true;
       return r;
     }
-    const T f_dot_zold = force_dot(sp, p, zx, zy);
-    const T rz_new = precondition(sp, p, b, inc, w, prm.kmin, zx, zy);
-    const T beta = std::max<T>(T(0), (rz_new - f_dot_zold) / rz);
-    rz = rz_new;
-    dmax = update_direction(sp, n, zx, zy, beta, dx, dy);
+    const PreconditionDots<T> pd = precondition(sp, p, b, inc, w, prm.kmin, zx, zy);
+    const T beta = std::max<T>(T(0), (pd.new_z - pd.old_z) / rz);
+    rz = pd.new_z;
+    dir = update_direction(sp, p, zx, zy, beta, dx, dy);
   }
   return r;
 }

@@ -75,19 +75,32 @@ T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
       T(0), MaxJoin{});
 }
 
+// The two sums Polak-Ribiere needs from one preconditioner pass: F . z_new and F . z_old.
+template <class T>
+struct PreconditionDots {
+  T new_z = 0, old_z = 0;
+};
+
 // Jacobi-preconditioned direction for CG: (zx, zy) = F / diag, zero on fixed particles.
 // diag is the particle's sum of active spring stiffnesses plus its wall contacts on that
-// axis (floored at kmin). Returns sum F.z.
+// axis (floored at kmin). Returns sum F.z of the new z and, read before it is overwritten,
+// sum F.z of the old one (both over free particles).
 template <class Space, class T>
-T precondition(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
-               T kmin, T* zx, T* zy) {
+PreconditionDots<T> precondition(Space s, ParticleViewT<T> p, BondViewT<T> b,
+                                 IncidenceView inc, WallsT<T> w, T kmin, T* zx, T* zy) {
+  struct Plus {
+    constexpr PreconditionDots<T> operator()(PreconditionDots<T> a, PreconditionDots<T> c) const {
+      return {a.new_z + c.new_z, a.old_z + c.old_z};
+    }
+  };
   return parallel_reduce(
       s, p.n,
       [=](index_t q) {
         if (p.flags && (p.flags[q] & particle_fixed)) {
           zx[q] = zy[q] = T(0);
-          return T(0);
+          return PreconditionDots<T>{};
         }
+        const T old_z = p.fx[q] * zx[q] + p.fy[q] * zy[q];
         T ks = 0;
         const T xq = p.x[q], yq = p.y[q];
         for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
@@ -103,35 +116,26 @@ T precondition(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, W
         add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
         zx[q] = p.fx[q] / (kx > kmin ? kx : kmin);
         zy[q] = p.fy[q] / (ky > kmin ? ky : kmin);
-        return p.fx[q] * zx[q] + p.fy[q] * zy[q];
+        return PreconditionDots<T>{p.fx[q] * zx[q] + p.fy[q] * zy[q], old_z};
       },
-      T(0));
+      PreconditionDots<T>{}, Plus{});
 }
 
-// sum over free particles of F . (zx, zy) with the stored forces.
+// d <- z + beta d (zero on fixed particles, as z is). Returns max |d component| and F . d
+// over free particles with the stored forces.
 template <class Space, class T>
-T force_dot(Space s, ParticleViewT<T> p, const T* zx, const T* zy) {
+MaxDot<T> update_direction(Space s, ParticleViewT<T> p, const T* zx, const T* zy, T beta,
+                           T* dx, T* dy) {
   return parallel_reduce(
       s, p.n,
-      [=](index_t q) {
-        if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
-        return p.fx[q] * zx[q] + p.fy[q] * zy[q];
-      },
-      T(0));
-}
-
-// d <- z + beta d (zero on fixed particles, as z is). Returns max |d component|.
-template <class Space, class T>
-T update_direction(Space s, index_t n, const T* zx, const T* zy, T beta, T* dx, T* dy) {
-  return parallel_reduce(
-      s, n,
       [=](index_t q) {
         dx[q] = zx[q] + beta * dx[q];
         dy[q] = zy[q] + beta * dy[q];
         const T ax = std::fabs(dx[q]), ay = std::fabs(dy[q]);
-        return ax < ay ? ay : ax;
+        const bool fixed = p.flags && (p.flags[q] & particle_fixed);
+        return MaxDot<T>{ax < ay ? ay : ax, fixed ? T(0) : p.fx[q] * dx[q] + p.fy[q] * dy[q]};
       },
-      T(0), MaxJoin{});
+      MaxDot<T>{}, MaxDotJoin{});
 }
 
 // x <- x + alpha d.

@@ -34,7 +34,8 @@ struct BondViewT {
   const index_t* i = nullptr;  const index_t* j = nullptr;
   T* rest = nullptr;      // L0 [m]
   T* k = nullptr;         // stiffness [N/m per m of thickness]
-  T* strength = nullptr;  // f_c [N/m]
+  float* strength = nullptr;  // f_c [N/m]: stored in float at any T (a threshold drawn from
+                              // a distribution; 7 digits are plenty, and it saves 4 B a bond)
   std::uint8_t* broken = nullptr;
   index_t n = 0;
 };
