@@ -33,6 +33,7 @@
 #include "hydrofrac/core/mechanics.hpp"
 #include "hydrofrac/exec/exec.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/relax.hpp"
 #include "hydrofrac/kernels/relax_kernels.hpp"
 #include "roofline.hpp"
 
@@ -101,7 +102,10 @@ void BM_bond_forces_two_pass(benchmark::State& state) {
 }
 BENCHMARK(BM_bond_forces_two_pass)->Apply(lattice_sizes);
 
-void BM_sor_sweep(benchmark::State& state) {
+// One sor sweep (all colours) as relax_sor runs it (the colour wavefront over blocks of
+// max(bandwidth, 16 384) particles); "plain" sweeps colour after colour over the whole
+// lattice, the same bits with every array streamed once per colour.
+void sor_sweep_bench(benchmark::State& state, bool wavefront) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
@@ -111,16 +115,15 @@ void BM_sor_sweep(benchmark::State& state) {
   const auto p = r.lattice.particles.view();
   const auto b = r.lattice.bonds.view();
   const auto inc = r.lattice.bonds.incidence();
-  for (auto _ : state) {
-    real d = 0;
-    for (index_t k = 0; k < c.colours; ++k)
-      d = std::max(d, sor_colour_sweep(Threads{}, p, b, inc, Walls{}, BodyForce{},
-                                       c.members.data() + c.first[k], c.first[k + 1] - c.first[k],
-                                       1.1, 0.1));
-    benchmark::DoNotOptimize(d);
-  }
+  const ColouringView col{c.members.data(), c.first.data(), c.colours,
+                          wavefront ? std::max<index_t>(c.bandwidth, 16384) : 0};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sor_sweep(Threads{}, p, b, inc, Walls{}, BodyForce{}, col, 1.1, 0.1));
   hfbench::report_bandwidth(state, p.n, 176.0, probe_size(p.n), threads);
 }
+void BM_sor_sweep(benchmark::State& state) { sor_sweep_bench(state, true); }
+void BM_sor_sweep_plain(benchmark::State& state) { sor_sweep_bench(state, false); }
+BENCHMARK(BM_sor_sweep_plain)->Apply(lattice_sizes);
 BENCHMARK(BM_sor_sweep)->Apply(lattice_sizes);
 
 // One colour class of the sor sweep (the first; a third of the particles): per member.

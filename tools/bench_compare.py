@@ -43,20 +43,19 @@ def run_suites(build, run_all, name_filter, min_time):
             out = tmp.name
         cmd = [exe, f"--benchmark_out={out}", "--benchmark_out_format=json",
                f"--benchmark_min_time={min_time}"]
-        filters = []
         if name_filter:
-            filters.append(name_filter)
+            cmd.append(f"--benchmark_filter={name_filter}")
         elif not run_all:
             cmd.append("--benchmark_filter=-_long")
-        if filters:
-            cmd.append(f"--benchmark_filter={filters[0]}")
         print(f"== {suite}", flush=True)
-        proc = subprocess.run(cmd, stdout=subprocess.DEVNULL)
-        if proc.returncode != 0:
-            sys.exit(f"bench_compare: {suite} failed (exit {proc.returncode})")
-        with open(out) as f:
-            data = json.load(f)
+        proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        text = open(out).read()
         os.unlink(out)
+        if not text.strip():  # nothing in this suite matched the filter
+            continue
+        if proc.returncode != 0:
+            sys.exit(f"bench_compare: {suite} failed (exit {proc.returncode}): {proc.stderr}")
+        data = json.loads(text)
         for b in data.get("benchmarks", []):
             if b.get("run_type") == "aggregate" or b.get("error_occurred"):
                 continue

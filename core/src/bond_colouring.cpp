@@ -1,6 +1,8 @@
 #include "hydrofrac/core/bond_colouring.hpp"
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -55,6 +57,8 @@ Colouring colour_bond_graph(const BondStore& bonds, index_t n) {
   c.members.assign(static_cast<std::size_t>(n), 0);
   std::vector<index_t> fill(c.first.begin(), c.first.end() - 1);
   for (index_t q = 0; q < n; ++q) c.members[fill[c.colour[q]]++] = q;
+  for (index_t e = 0; e < bonds.size(); ++e)
+    c.bandwidth = std::max(c.bandwidth, std::abs(bonds.i[e] - bonds.j[e]));
   return c;
 }
 

@@ -300,6 +300,11 @@ RelaxScratch Mechanics::relax_scratch() {
   return {zx_.data(), zy_.data(), dx_.data(), dy_.data(), bond_scratch_.data()};
 }
 
+// Block of the sor sweep's colour wavefront (relax.hpp sor_sweep): a colour's members in one
+// block (a third of it on the triangular lattice) are enough for two threads, and the few
+// blocks in flight (~12 MB at 16 384 particles) stay in cache. Measured in bench_lattice.
+constexpr index_t sor_wavefront_block = 16384;
+
 const Colouring& Mechanics::colouring() {
   if (colouring_.colour.empty() && p_->size() > 0) colouring_ = colour_bond_graph(*b_, p_->size());
   return colouring_;
@@ -323,7 +328,8 @@ RelaxReport to_report(const RelaxResult& x, RelaxScheme scheme) {
 // Both schemes are the kernel-level drivers of hydrofrac/kernels/relax.hpp on the stores' views.
 RelaxReport Mechanics::relax_sor() {
   const Colouring& c = colouring();
-  const ColouringView col{c.members.data(), c.first.data(), c.colours};
+  const ColouringView col{c.members.data(), c.first.data(), c.colours,
+                          std::max(c.bandwidth, sor_wavefront_block)};
   return to_report(hf::relax_sor(space(), p_->view(), b_->view(), b_->incidence(), walls(),
                                  body_force(), col, relax_params(), relax_scratch()),
                    RelaxScheme::sor);

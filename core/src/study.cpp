@@ -571,7 +571,8 @@ std::string write_study(const fs::path& dir, const std::vector<StudyRow>& rows) 
                   static_cast<int>(f.clusters), static_cast<int>(g.clusters));
     }
   }
-  md += "\nFloat vs double: not measured; the code offers no float path (hf::real is double).\n";
+  md += "\nFloat vs double: not a knob; every field is double (hf::real) and only the bond "
+        "strengths are stored in float (a drawn threshold, rounded by at most 6e-8).\n";
   io::atomic_write_file(dir / "study.md", md);
 
   // Error versus cost, one curve per knob.

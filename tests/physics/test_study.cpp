@@ -141,7 +141,7 @@ TEST(Study, CoupledRowsCarryTheAnalyzeStatisticsOfTheReference) {
   const fs::path dir = fresh_dir("coupled");
   const std::string md = write_study(dir, rows);
   EXPECT_NE(md.find("fracture statistics"), std::string::npos);
-  EXPECT_NE(md.find("no float path"), std::string::npos);
+  EXPECT_NE(md.find("Float vs double: not a knob"), std::string::npos);
   const auto csv = read_csv(dir / "study.csv");
   ASSERT_EQ(csv.size(), rows.size());
   for (const char* col : {"anisotropy", "anisotropy_ref", "principal_deg", "principal_deg_ref",

@@ -13,6 +13,7 @@ struct Colouring {
   std::vector<index_t> colour;  // per particle
   std::vector<index_t> first;   // colours + 1 offsets into members
   std::vector<index_t> members; // particles of colour c: members[first[c] .. first[c+1]), increasing
+  index_t bandwidth = 0;        // max |i - j| over the bonds (the sor wavefront's smallest block)
 };
 
 // Greedy DSatur colouring (smallest colour not used by a coloured neighbour, most

@@ -74,12 +74,46 @@ constexpr RelaxScratchT<T> relax_scratch(T* block, index_t n_particles, index_t 
 }
 
 // A colouring of the bond graph for sor: members[first[c] .. first[c+1]) are the particles
-// of colour c; no two particles of one colour share a bond (core: colour_bond_graph).
+// of colour c, in increasing order; no two particles of one colour share a bond (core:
+// colour_bond_graph). block > 0 sweeps the colours as a wavefront over blocks of that many
+// consecutive particle indices (see sor_sweep); it must be at least the bond graph's
+// bandwidth max |i - j| (core: sor_block_size), 0 sweeps colour after colour.
 struct ColouringView {
   const index_t* members = nullptr;
   const index_t* first = nullptr;  // colours + 1 offsets
   index_t colours = 0;
+  index_t block = 0;
 };
+
+// One sor sweep over all colour classes; returns the largest move [m]. With c.block > 0 it
+// runs as a wavefront: at stage t colour k updates its members in block t - k. A particle
+// of colour k in block j then sees its neighbours (all within blocks j-1 .. j+1 when no bond
+// spans more than `block` indices) exactly as in the plain colour-by-colour order: colours
+// before k already moved this sweep, colours after k not yet. So the result is the same bits
+// as the plain order; only the working set shrinks to a few blocks, which stay in cache
+// instead of streaming every array once per colour.
+template <class Space, class T>
+T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
+            BodyForceT<T> g, ColouringView c, T omega, T step_cap) {
+  T maxd = 0;
+  const index_t nblocks = c.block > 0 ? (p.n + c.block - 1) / c.block : 1;
+  for (index_t t = 0; t < nblocks + c.colours - 1; ++t) {
+    for (index_t k = 0; k < c.colours; ++k) {
+      const index_t blk = t - k;
+      if (blk < 0 || blk >= nblocks) continue;
+      const index_t* m0 = c.members + c.first[k];
+      const index_t* m1 = c.members + c.first[k + 1];
+      if (nblocks > 1) {
+        const index_t* lo = std::lower_bound(m0, m1, blk * c.block);
+        m1 = std::lower_bound(lo, m1, (blk + 1) * c.block);
+        m0 = lo;
+      }
+      maxd = std::max(maxd, sor_colour_sweep(sp, p, b, inc, w, g, m0,
+                                             static_cast<index_t>(m1 - m0), omega, step_cap));
+    }
+  }
+  return maxd;
+}
 
 // Net force into p.fx, p.fy (two owner-computes passes: per bond, then the per-particle CSR
 // gather, which also reduces max |F| and F . d; same bits on any thread count). Returns
@@ -206,12 +240,7 @@ RelaxResultT<T> relax_sor(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidenc
     return r;
   }
   for (index_t sweep = 1; sweep <= prm.max_iterations; ++sweep) {
-    T maxd = 0;
-    for (index_t c = 0; c < colouring.colours; ++c) {
-      const index_t lo = colouring.first[c], hi = colouring.first[c + 1];
-      maxd = std::max(maxd, sor_colour_sweep(sp, p, b, inc, w, g, colouring.members + lo,
-                                             hi - lo, prm.omega, prm.step_cap));
-    }
+    const T maxd = sor_sweep(sp, p, b, inc, w, g, colouring, prm.omega, prm.step_cap);
     ++r.force_evaluations;
     r.iterations = sweep;
     r.last_displacement = maxd / prm.box_width;
