@@ -33,7 +33,17 @@ void parallel_for(Threads s, index_t n, F f) {
     for (index_t i = 0; i < n; ++i) f(i);
     return;
   }
-  std::for_each(std::execution::par_unseq, CountingIterator(0), CountingIterator(n), f);
+  // Contiguous chunks of up to 4096 items (at least 16 chunks), each a plain loop that
+  // the compiler vectorises like the serial one: measured, a par_unseq loop over single
+  // items streamed at a third of the plain loop's bandwidth (bench_foundation's triad).
+  const index_t chunk = std::max<index_t>(1, std::min<index_t>(4096, n / 16));
+  const index_t chunks = (n + chunk - 1) / chunk;
+  std::for_each(std::execution::par, CountingIterator(0), CountingIterator(chunks),
+                [=](index_t c) {
+                  const index_t lo = c * chunk;
+                  const index_t hi = lo + chunk < n ? lo + chunk : n;
+                  for (index_t i = lo; i < hi; ++i) f(i);
+                });
 }
 
 // f(i, j) for i in [0, e.nx), j in [0, e.ny). Rows j run in parallel, i innermost.

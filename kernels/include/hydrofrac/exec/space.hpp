@@ -1,8 +1,9 @@
 // Execution spaces: where a parallel loop runs. Spaces are small value types chosen at
 // compile time; the one place that lowers a loop per space is parallel.hpp.
 //   Serial  - plain loops on the calling thread.
-//   Threads - libstdc++ parallel algorithms (std::execution::par_unseq) on oneTBB, with a
-//             serial fallback below `min_parallel` work items (a launch costs microseconds).
+//   Threads - libstdc++ parallel algorithms (std::execution::par over contiguous chunks, each
+//             a plain loop) on oneTBB, with a serial fallback below `min_parallel` work
+//             items (a launch costs microseconds) and when limited to one thread.
 #pragma once
 #include <atomic>
 #include <memory>
