@@ -152,9 +152,10 @@ void BM_adi_step(benchmark::State& state) {
   // per node. <= 2 is the performance issue's target at 1024^2.
   const double pass_bytes = 81.0 * unknowns;
   const double probe = hfbench::triad_bandwidth(static_cast<std::size_t>(unknowns) * 3, threads);
+  // value x iterations / time, inverted: (time per step) / (3 passes' bytes / probe).
   state.counters["vs_3_passes"] = benchmark::Counter(
-      probe / (3.0 * pass_bytes), benchmark::Counter::kIsIterationInvariantRate |
-                                      benchmark::Counter::kInvert);
+      3.0 * pass_bytes / probe, benchmark::Counter::kIsIterationInvariantRate |
+                                    benchmark::Counter::kInvert);
 }
 
 void sizes(benchmark::internal::Benchmark* b) {

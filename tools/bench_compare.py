@@ -132,7 +132,9 @@ def targets(results):
     for th in (1, 2):
         r = results.get(f"BM_adi_step/n:1024/threads:{th}/real_time")
         if r:
-            v = r["counters"].get("vs_3_passes", float("nan"))
+            # the step's time over three passes over its 81 bytes per node at the probe's rate
+            probe = r["counters"].get("roofline_GBs", float("nan")) * 1e9
+            v = r["real_time_ns"] * 1e-9 / (3 * 81 * 1024 * 1024 / probe)
             out.append((f"ADI step at 1024^2, {th} thread(s): <= 2x three streaming passes",
                         f"{v:.2f}x", v <= 2.0))
     # Two threads against one on the large kernels.
