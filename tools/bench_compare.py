@@ -162,13 +162,13 @@ def targets(results):
         s = one["real_time_ns"] / two["real_time_ns"]
         out.append(("coupled step at the paper's size: Threads (2) >= Serial (1 thread)",
                     f"{s:.2f}x", s >= 1.0))
-    for th in (1, 2):
+    for th in (1, 2):  # the target is on the machine's two cores; one thread for information
         sor = results.get(f"BM_bench_r1/nx:100/scheme:0/threads:{th}/iterations:1/real_time")
         cg = results.get(f"BM_bench_r1/nx:100/scheme:1/threads:{th}/iterations:1/real_time")
         if sor and cg:
             s = sor["real_time_ns"] / cg["real_time_ns"]
             out.append((f"BENCH-R1 nx=100, {th} thread(s): cg >= 30x sooner than sor",
-                        f"{s:.1f}x", s >= 30))
+                        f"{s:.1f}x", (s >= 30) if th == 2 else None))
     sor = results.get("BM_bench_r1_long/nx:316/scheme:0/threads:2/iterations:1/real_time")
     cg = results.get("BM_bench_r1/nx:316/scheme:1/threads:2/iterations:1/real_time")
     small_sor = results.get("BM_bench_r1/nx:100/scheme:0/threads:2/iterations:1/real_time")

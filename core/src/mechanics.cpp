@@ -300,9 +300,9 @@ RelaxScratch Mechanics::relax_scratch() {
   return {zx_.data(), zy_.data(), dx_.data(), dy_.data(), bond_scratch_.data()};
 }
 
-// Block of the sor sweep's colour wavefront (relax.hpp sor_sweep): a colour's members in one
-// block (a third of it on the triangular lattice) are enough for two threads, and the few
-// blocks in flight (~12 MB at 16 384 particles) stay in cache. Measured in bench_lattice.
+// Block of the sor sweep's colour wavefront (relax.hpp sor_sweep): the few blocks in flight
+// (~12 MB at 16 384 particles) stay in cache. Measured in bench_lattice (sor_sweep against
+// sor_sweep_plain).
 constexpr index_t sor_wavefront_block = 16384;
 
 const Colouring& Mechanics::colouring() {
@@ -328,8 +328,11 @@ RelaxReport to_report(const RelaxResult& x, RelaxScheme scheme) {
 // Both schemes are the kernel-level drivers of hydrofrac/kernels/relax.hpp on the stores' views.
 RelaxReport Mechanics::relax_sor() {
   const Colouring& c = colouring();
-  const ColouringView col{c.members.data(), c.first.data(), c.colours,
-                          std::max(c.bandwidth, sor_wavefront_block)};
+  // The wavefront helps one thread (the working set stays in cache); on two it splits the
+  // work into too many small launches (measured: 1.16e7 particles, 426 ms against 254 ms
+  // colour after colour). Either order gives the same bits.
+  const index_t block = thread_count() == 1 ? std::max(c.bandwidth, sor_wavefront_block) : 0;
+  const ColouringView col{c.members.data(), c.first.data(), c.colours, block};
   return to_report(hf::relax_sor(space(), p_->view(), b_->view(), b_->incidence(), walls(),
                                  body_force(), col, relax_params(), relax_scratch()),
                    RelaxScheme::sor);
