@@ -218,8 +218,11 @@ Canvas draw_fracture(const ParticleStore& p, const BondStore& b, const ImageOpti
   const PlotLayout L = make_layout(o, x0, y0, w, h, right);
   Canvas c(L.image_w, L.image_h);
   draw_title(c, o);
+  // Discs at the lattice radius: edge particles with a larger wall-contact radius
+  // (loading.flush_sides) are drawn like the others.
+  const double rdraw = typical_radius(p);
   for (index_t k = 0; k < p.size(); ++k)
-    c.disc(L.px(p.x[k]), L.py(p.y[k]), p.radius[k] * L.scale(),
+    c.disc(L.px(p.x[k]), L.py(p.y[k]), std::min<double>(p.radius[k], rdraw) * L.scale(),
            (p.flags[k] & particle_has_broken) ? broken_colour : intact_colour);
   if (o.show_cracks) draw_cracks(c, L, p, b, std::max(1.5, 0.22 * typical_radius(p) * L.scale()));
   draw_frame(c, L);
@@ -237,8 +240,9 @@ Canvas draw_particle_field(const ParticleStore& p, const double* field, const Bo
   const PlotLayout L = make_layout(o, x0, y0, w, h, colour_bar_margin(o, r));
   Canvas c(L.image_w, L.image_h);
   draw_title(c, o);
+  const double rdraw = typical_radius(p);
   for (index_t k = 0; k < p.size(); ++k)
-    c.disc(L.px(p.x[k]), L.py(p.y[k]), p.radius[k] * L.scale(),
+    c.disc(L.px(p.x[k]), L.py(p.y[k]), std::min<double>(p.radius[k], rdraw) * L.scale(),
            map_colour(o.colormap, (field[k] - r.lo) / (r.hi - r.lo)));
   if (bonds && o.show_cracks)
     draw_cracks(c, L, p, *bonds, std::max(1.2, 0.15 * typical_radius(p) * L.scale()));

@@ -414,7 +414,9 @@ const TableSchema<LoadingSection>& loading_schema() {
                   any_finite()),
        real_field(&S::velocity_bottom, "velocity_bottom", "m/s", "velocity: outward velocity",
                   any_finite()),
-       real_field(&S::velocity_top, "velocity_top", "m/s", "velocity: outward velocity", any_finite())}};
+       real_field(&S::velocity_top, "velocity_top", "m/s", "velocity: outward velocity", any_finite()),
+       bool_field(&S::flush_sides, "flush_sides",
+                  "side walls touch every row (rows ending a/2 short get contact radius r + a/2)")}};
   return t;
 }
 

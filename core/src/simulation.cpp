@@ -108,8 +108,31 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
     }
     for (index_t e = 0; e < b.size(); ++e) b.k[e] *= 0.5 * (ef[b.i[e]] + ef[b.j[e]]);
   }
+  if (scene_.loading.flush_sides) flush_side_contacts();
   build_mechanics();
   if (scene_.fluid.enabled) build_fluid();
+}
+
+// The staggered rows alternately start at x = a/4 and 3a/4 (and end a/2 apart on the right),
+// so a flat side wall at the lattice's extent touches only every other row: the edge
+// particles in between have no lateral support, and a compressing wall squeezes them out of
+// the edge column (springs there break in tension long before the bulk). Give each row's
+// edge particle that falls short a wall-contact radius reaching the extent, so that every
+// row touches the side walls. Only the mechanical radius changes (walls, the stress's contact
+// arm); the fluid radius, the springs and the rest lengths stay. The top and bottom rows are
+// left as they are: a larger radius there would also reach past the top/bottom wall.
+void Simulation::flush_side_contacts() {
+  auto& p = lattice_.particles;
+  const index_t nx = lattice_.spec.nx, ny = lattice_.spec.ny;
+  const Extent e = lattice_extent(p);
+  const real eps = 1e-9 * lattice_.spec.spacing;
+  for (index_t j = 1; j + 1 < ny; ++j) {
+    const index_t first = j * nx, last = j * nx + nx - 1;
+    const real short_left = (p.x[first] - p.radius[first]) - e.xmin;
+    if (short_left > eps) p.radius[first] += short_left;
+    const real short_right = e.xmax - (p.x[last] + p.radius[last]);
+    if (short_right > eps) p.radius[last] += short_right;
+  }
 }
 
 void Simulation::build_mechanics() {
@@ -302,12 +325,20 @@ StepRecord Simulation::step() {
       // In the unstable regime of the staggered coupling the pressure surge can tear the
       // lattice apart before the pressure check sees it: name that cause too.
       const real tau = grid_ ? coupling_strength() : 0;
-      throw SimulationError("step " + std::to_string(step_ + 1) +
-                            ": relaxation did not converge within " +
-                            std::to_string(scene_.relaxation.max_iterations) +
-                            " iterations (residual max|F|/(k a) = " +
-                            fmt("%.3g", br.last.residual) + ", tolerance " +
-                            fmt("%.3g", scene_.relaxation.tolerance) + ")" +
+      const std::string at = "step " + std::to_string(step_ + 1) + ": ";
+      const std::string res = "residual max|F|/(k a) = " + fmt("%.3g", br.last.residual) +
+                              ", tolerance " + fmt("%.3g", scene_.relaxation.tolerance);
+      if (br.last.servo_iterations > 0 && br.last.residual <= scene_.relaxation.tolerance) {
+        // Every relaxation converged, but the servo walls found no position that carries
+        // their stress: the lattice is not held between the walls any more.
+        throw SimulationError(at + "the servo walls did not settle within " +
+                              std::to_string(mechanics_->params().servo_max_iterations) +
+                              " servo iterations (the relaxations converged, " + res + ")" +
+                              jacking_note());
+      }
+      throw SimulationError(at + "relaxation did not converge within " +
+                            std::to_string(scene_.relaxation.max_iterations) + " iterations (" +
+                            res + ")" +
                             (tau > 1 ? "; the scene is unstable: " + coupling_instability_note()
                                      : std::string()));
     }
@@ -404,6 +435,27 @@ std::string Simulation::coupling_instability_note() const {
          "modulus (here 1/(phi beta K) = " + fmt("%.3g", coupling_strength()) +
          "; the staggered step is stable below about 1, and a broken lattice has K -> 0). "
          "Use a higher porosity, a more compressible fluid or a stiffer rock";
+}
+
+// Under gravity with an overburden (servo top wall), the upward seepage force summed over
+// the lattice equals the integral of P over the bottom face (P = 0 on top). Once it exceeds
+// the buoyant weight of the box plus the overburden, the pore pressure lifts the whole box
+// off its base (hydraulic jacking): no wall position carries the overburden any more.
+std::string Simulation::jacking_note() const {
+  if (!grid_ || !scene_.gravity.enabled) return {};
+  const WallSpec& top = mechanics_->wall(WallSide::top);
+  if (!top.servo) return {};
+  const auto& p = lattice_.particles;
+  real up = 0;
+  for (index_t q = 0; q < p.size(); ++q) up += p.fext_y[q];
+  const real weight = -mechanics_->body_force().fy * static_cast<real>(p.size());
+  const real overburden = -top.stress * mechanics_->wall_length(WallSide::top);
+  if (up < 0.98 * (weight + overburden)) return {};
+  return "; the pore pressure lifts the whole box (hydraulic jacking): the upward seepage "
+         "force " + fmt("%.4g", up) + " N/m (the integral of P over the bottom) has reached "
+         "the buoyant weight plus the overburden, " + fmt("%.4g", weight + overburden) +
+         " N/m, i.e. the mean pore pressure on the base is at the lithostatic stress there. "
+         "Cap the source lower, or keep its pressure local (lower permeability)";
 }
 
 void Simulation::check_state() const {

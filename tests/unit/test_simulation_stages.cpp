@@ -3,6 +3,8 @@
 // frozen lattice (relaxation off) that never moves.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hydrofrac/core/scene/scene_io.hpp"
 #include "hydrofrac/core/simulation.hpp"
 
@@ -47,6 +49,41 @@ TEST(SimulationStages, FrozenLatticeNeverMoves) {
   for (int n = 0; n < 3; ++n) sim.step();
   EXPECT_EQ(sim.particles().x, x0);
   EXPECT_GT(*std::max_element(sim.grid()->P.begin(), sim.grid()->P.end()), 0.0);
+}
+
+// loading.flush_sides: the staggered rows alternately end a/2 short of the lattice's x
+// extent; with the option every interior row's edge particles reach the side walls
+// (wall-contact radius r + a/2), without it only every other row does.
+TEST(SimulationStages, FlushSidesMakesEveryRowTouchTheSideWalls) {
+  for (bool flush : {false, true}) {
+    SCOPED_TRACE(flush ? "flush" : "staggered");
+    Simulation sim(small(flush ? "[loading]\nflush_sides = true\n" : ""));
+    const auto& p = sim.particles();
+    const Walls w = sim.mechanics().walls();
+    const index_t nx = 20, ny = p.size() / nx;
+    ASSERT_EQ(nx * ny, p.size());
+    int touching = 0, rows = 0;
+    for (index_t j = 1; j + 1 < ny; ++j) {
+      const index_t first = j * nx, last = first + nx - 1;
+      const bool l = std::abs((p.x[first] - p.radius[first]) - w.left) < 1e-9;
+      const bool r = std::abs((p.x[last] + p.radius[last]) - w.right) < 1e-9;
+      if (flush) {
+        EXPECT_TRUE(l && r) << "row " << j;
+      } else {
+        EXPECT_NE(l, r) << "row " << j;  // staggered: each row touches one side only
+      }
+      touching += l && r;
+      ++rows;
+      EXPECT_DOUBLE_EQ(p.fluid_radius[first], 5.0);  // the fluid radius stays a/2
+      EXPECT_DOUBLE_EQ(p.fluid_radius[last], 5.0);
+    }
+    EXPECT_EQ(touching, flush ? rows : 0);
+    // The top and bottom rows keep r = a/2: the walls there stay where they were.
+    for (index_t q = 0; q < nx; ++q) {
+      EXPECT_DOUBLE_EQ(p.radius[q], 5.0);
+      EXPECT_DOUBLE_EQ(p.radius[(ny - 1) * nx + q], 5.0);
+    }
+  }
 }
 
 }  // namespace

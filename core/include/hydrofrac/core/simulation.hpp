@@ -122,6 +122,8 @@ class Simulation {
 
  private:
   void build_mechanics();
+  void flush_side_contacts();        // loading.flush_sides: every row touches the side walls
+  std::string jacking_note() const;  // why servo walls fail under a strong source
   void build_fluid();
   void extrapolate_coefficients();
   StepRecord diagnostics(const BreakReport& br, index_t relax_iters, index_t evals);

@@ -145,6 +145,10 @@ struct LoadingSection {
   real stress_x = 0;           // servo: compressive stress of the left/right walls [Pa]; 0 = fixed
   real stress_y = 0;           // servo: compressive stress of the bottom/top walls [Pa]; 0 = fixed
   real velocity_left = 0, velocity_right = 0, velocity_bottom = 0, velocity_top = 0;  // velocity [m/s]
+  // Side walls touch the edge particle of every row. The staggered rows alternately end a/2
+  // short of the lattice's x extent; without this only every other row touches a side wall
+  // and the free edge particles in between are squeezed out (edge cracks under compression).
+  bool flush_sides = false;
   bool operator==(const LoadingSection&) const = default;
 };
 
