@@ -474,19 +474,40 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # Lithostatic stress (buoyant, rho_eff = 2500 - 1000 = 1500 kg/m^3): sigma_v = rho_eff g z
 # = 7.4 MPa at the top (z = 500 m, the overburden the top wall carries) and 22.1 MPa at the
 # bottom (z = 1500 m); fixed sides give sigma_h = sigma_v / 3 (nu_2D = 1/3): 2.5 MPa at the
-# top, 7.4 MPa at the bottom.
+# top, 7.4 MPa at the bottom. Breaking strain 1e7 / (0.866 * 8e10) = 1.44e-4.
 # Extension at 1.157e-12 1/s = 1e-7 per day-step (the original code's rate) lowers sigma_h
-# by E * 1e-7 = 8 kPa per step: the weakest springs at the top (0.4 * 10 MPa) would fail by
-# extension alone after (2.5 + 4) / 0.008 = 800 steps.
-# The source rises by 2 Pa/s = 173 kPa per step to 40 MPa (step 231). The hoop tension
-# around it, a fraction 0.4-0.7 of the source pressure, beats sigma_h + sigma_t
-# (7.4 + 4...10 MPa) after ~150-250 steps, so the fracture starts at the source and rises
-# long before the top fails. Breaking strain 1e7 / (0.866 * 8e10) = 1.44e-4.
+# by E * 1e-7 = 8 kPa per step.
+# The source rises by 2 Pa/s = 173 kPa per step. The hoop tension around it, a fraction
+# 0.4-0.7 of the source pressure, beats sigma_h + sigma_t (7.4 + 4...10 MPa) long before
+# sigma_v + sigma_t (22 + 4...10 MPa): only vertical cracks (broken horizontal springs)
+# start at the source, and they rise because sigma_h falls upwards and with the extension.
 # Diffusion as in point-source: alpha = 2.28.
-# Measured (seed 1): the first springs break at the source at step 68 (source 11.8 MPa);
-# the fracture climbs to y = 480 m by step 250 (146 springs), sub-vertical but leaning ~23
-# degrees and only 1.8 times taller than wide (issue 5 asks 15 degrees and 3x). The run
-# stops at 250 steps because the cg relaxation stalls (1e5 iterations) at step 264.
+#
+# Why the source stops at 30 MPa: with P = 0 on top the upward seepage force summed over
+# the lattice is the integral of P over the bottom face; once it reaches the buoyant weight
+# plus the overburden (1.47e10 + 0.74e10 N/m) the fluid lifts the whole box off its base
+# (hydraulic jacking) and no top-wall position carries the overburden. With a 40 MPa cap
+# that happened at step 266 (the run stopped: "servo walls did not settle"); at 30 MPa the
+# seepage force levels off near 2.0e10 N/m.
+# Why breaking = "batch": the overburden keeps the inclined springs in compression, so only
+# horizontal springs break and a vertical crack is a staircase of them, one per row, each
+# a/2 left or right of the one below. In "single" mode the most stressed candidate is the
+# one that continues the staircase in the direction it took first, and the crack runs along
+# the lattice's 30-degree line (measured 23-25 degrees off vertical, seeds 1 and 2). Batch
+# breaks every over-stressed spring of an avalanche at once, both candidates of a tip, and
+# the staircase stays vertical on average.
+# Why flush_sides: without it only every other row touches a side wall (the rows are
+# staggered by a/2), and the free edge particles in between are held by nothing laterally.
+#
+# Measured (seed 1): the first springs break at the source at step 70 (12.1 MPa); the
+# fracture rises in episodes (550 m by step 450, 615 m by 700, 753 m by 1000; 328 broken
+# springs, 62 episodes), its cracks vertical (principal direction 91.0 deg) and the set
+# 11.3 degrees off vertical, 753 m x 255 m: 2.95 times taller than wide, just short of the
+# 3 of issue 5 (test still disabled). Beyond ~1000 steps the top-right corner breaks (step
+# 1009: the top row's end particle is one of those that fall a/2 short of the side wall).
+# The pattern is fragile: a +-30 % disorder, a 25 MPa cap or grain 1.6e-6 m each give a
+# straight crack along the lattice's 30-degree line to a top corner, as does extension at
+# 2e-7 per step; seed 3 is vertical (94 deg) and 2.8x at step 700.
 
 [scene]
 name = "gravity-extension"
@@ -502,6 +523,9 @@ tensile_strength = 1e7        # [Pa]
 disorder = "uniform"
 disorder_spread = 0.6
 seed = 1
+
+[breaking]
+mode = "batch"                # see above: single mode follows the lattice's 30-degree line
 
 [relaxation]
 scheme = "cg"                 # ~1-3 steps/s at nx = 100 (sor is ~20x slower in avalanches)
@@ -530,7 +554,7 @@ x = 500.0                     # [m] bottom centre
 y = 0.0
 radius = 30.0                 # [m] the bottom node and its neighbours
 rate = 2.0                    # [Pa/s] 173 kPa per step
-max = 4e7                     # [Pa]
+max = 3e7                     # [Pa] below the jacking limit (see above), reached at step 174
 
 [gravity]
 g = 9.81
@@ -540,14 +564,15 @@ settle_steps = 20             # settle with fixed walls before extension and inj
 [loading]
 mode = "extension"
 strain_rate = 1.1574074074074074e-12   # [1/s] 1e-7 per day-step
+flush_sides = true            # every row touches the side walls (see above)
 
 [time]
 dt = 86400.0
-steps = 250
+steps = 1000                  # the crack stops rising near 750 m; the top corner breaks at 1009
 
 [output]
-every = 50
-images = [100, 200, 250]
+every = 100
+images = [400, 700, 1000]
 checkpoint_every = 250
 )toml";
 
@@ -567,6 +592,18 @@ constexpr std::string_view gravity_compression = R"toml(# gravity-compression: t
 # machine). With these built-in numbers sigma_h stays below sigma_v at the source for the
 # first ~1800 steps, so the source fracture is expected to be the vertical one of
 # gravity-extension.
+# Found since (issue 5): the edge-column breaks came from the staggered rows, only every
+# other one touching a side wall; flush_sides = true (below) removes them (at 2e-6 per step
+# only a few breaks remain, in the top and bottom rows next to the right wall, whose end
+# particles still fall a/2 short). Two limits then remain. (1) Jacking: the upward seepage
+# force is the integral of P over the base, and once it reaches the buoyant weight plus the
+# overburden (2.2e10 N/m here) the fluid lifts the box and the run stops; with grain 1e-6 m
+# that happened at a 56 MPa source with nothing broken, because under sigma_h > sigma_v the
+# source must open a crack against sigma_v(base) = 22 MPa, i.e. raise P locally above the
+# lithostatic stress that the mean P on the base may not reach. (2) With the pressure kept
+# local (100 m depth, grain 5e-7 m, alpha = 0.14, 4 Pa/s) the source does break, from 35 MPa
+# on, but under sigma_h > sigma_v the crack runs as a sill along the base, with one branch
+# rising at ~45 degrees, until jacking at 71 MPa.
 
 [scene]
 name = "gravity-compression"
@@ -614,6 +651,7 @@ settle_steps = 20
 [loading]
 mode = "compression"
 strain_rate = 1.1574074074074074e-12   # [1/s] 1e-7 per day-step
+flush_sides = true            # every row touches the side walls (see above)
 
 [time]
 dt = 86400.0

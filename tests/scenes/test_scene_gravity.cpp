@@ -12,8 +12,9 @@ namespace {
 
 using namespace gscene;
 
-// DISABLED: not yet met (measured at step 250: 23 deg from vertical, 1.8x taller than wide;
-// the run cannot go further because cg relaxation stalls at step 264). See the scene text.
+// DISABLED: not yet met. Measured at step 1000 (batch breaking, the source capped below the
+// jacking limit, every row touching the side walls): 11.3 deg from vertical, 2.95x taller
+// than wide (3x asked), and fragile to small parameter changes. See the scene text.
 TEST(SceneGravity, DISABLED_ExtensionGrowsOneVerticalFractureFromTheBottomSource) {
   const auto dir = run_scene("gravity-extension", "gravity_extension", "--no-images");
   const std::string j = analyze(dir);
