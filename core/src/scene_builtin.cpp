@@ -604,6 +604,14 @@ constexpr std::string_view gravity_compression = R"toml(# gravity-compression: t
 # local (100 m depth, grain 5e-7 m, alpha = 0.14, 4 Pa/s) the source does break, from 35 MPa
 # on, but under sigma_h > sigma_v the crack runs as a sill along the base, with one branch
 # rising at ~45 degrees, until jacking at 71 MPa.
+# The lead to follow: a drained base. The same trial with fluid.bottom = dirichlet 0 (the
+# source nodes still held), compression at 5.6e-7 per step (sigma_h reaches sigma_v at
+# mid-height when the source breaks) and the source capped at 80 MPa grows two inclined
+# sets from the source, a V: 171 springs by step 250 (the cap), 181 by 350; left of the source 103
+# events along 128.9 deg (anisotropy 0.43), right 78 along 51.9 deg (0.87), 360 m x 229 m.
+# Only the left set's anisotropy (> 0.5 asked) fails the test; with a 120 MPa cap the
+# left set turns horizontal. Not adopted here: it needs alpha = 0.14 and 5.6 times the
+# hint's strain rate, and was not yet checked for robustness.
 
 [scene]
 name = "gravity-compression"
