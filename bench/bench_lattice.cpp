@@ -102,24 +102,39 @@ void BM_bond_forces_two_pass(benchmark::State& state) {
 }
 BENCHMARK(BM_bond_forces_two_pass)->Apply(lattice_sizes);
 
-// One sor sweep (all colours) as relax_sor runs it (the colour wavefront over blocks of
-// max(bandwidth, 16 384) particles); "plain" sweeps colour after colour over the whole
-// lattice, the same bits with every array streamed once per colour.
+// The cached lattice at state.range(0) with its sor colouring, on state.range(1) threads.
+struct SorBench {
+  int threads;
+  hfbench::ThreadScope scope;
+  BenchR1& r;
+  Mechanics m;
+  const Colouring& c;
+  ParticleView p;
+  BondView b;
+  IncidenceView inc;
+  explicit SorBench(const benchmark::State& state)
+      : threads(static_cast<int>(state.range(1))),
+        scope(threads),
+        r(perturbed(static_cast<index_t>(state.range(0)))),
+        m(r.lattice.particles, r.lattice.bonds, MechanicsParams{}),
+        c(m.colouring()),
+        p(r.lattice.particles.view()),
+        b(r.lattice.bonds.view()),
+        inc(r.lattice.bonds.incidence()) {}
+};
+
+// One sor sweep (all colours) as relax_sor runs it on one thread (the colour wavefront over
+// blocks of max(bandwidth, 16 384) particles); "plain" sweeps colour after colour over the
+// whole lattice (relax_sor's order on two threads), the same bits with every array streamed
+// once per colour.
 void sor_sweep_bench(benchmark::State& state, bool wavefront) {
-  const auto nx = static_cast<index_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  hfbench::ThreadScope scope(threads);
-  BenchR1& r = perturbed(nx);
-  Mechanics m(r.lattice.particles, r.lattice.bonds, MechanicsParams{});
-  const Colouring& c = m.colouring();
-  const auto p = r.lattice.particles.view();
-  const auto b = r.lattice.bonds.view();
-  const auto inc = r.lattice.bonds.incidence();
-  const ColouringView col{c.members.data(), c.first.data(), c.colours,
-                          wavefront ? std::max<index_t>(c.bandwidth, 16384) : 0};
+  SorBench s(state);
+  const ColouringView col{s.c.members.data(), s.c.first.data(), s.c.colours,
+                          wavefront ? std::max<index_t>(s.c.bandwidth, 16384) : 0};
   for (auto _ : state)
-    benchmark::DoNotOptimize(sor_sweep(Threads{}, p, b, inc, Walls{}, BodyForce{}, col, 1.1, 0.1));
-  hfbench::report_bandwidth(state, p.n, 176.0, probe_size(p.n), threads);
+    benchmark::DoNotOptimize(
+        sor_sweep(Threads{}, s.p, s.b, s.inc, Walls{}, BodyForce{}, col, 1.1, 0.1));
+  hfbench::report_bandwidth(state, s.p.n, 176.0, probe_size(s.p.n), s.threads);
 }
 void BM_sor_sweep(benchmark::State& state) { sor_sweep_bench(state, true); }
 void BM_sor_sweep_plain(benchmark::State& state) { sor_sweep_bench(state, false); }
@@ -128,20 +143,12 @@ BENCHMARK(BM_sor_sweep)->Apply(lattice_sizes);
 
 // One colour class of the sor sweep (the first; a third of the particles): per member.
 void BM_sor_colour_sweep(benchmark::State& state) {
-  const auto nx = static_cast<index_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  hfbench::ThreadScope scope(threads);
-  BenchR1& r = perturbed(nx);
-  Mechanics m(r.lattice.particles, r.lattice.bonds, MechanicsParams{});
-  const Colouring& c = m.colouring();
-  const auto p = r.lattice.particles.view();
-  const auto b = r.lattice.bonds.view();
-  const auto inc = r.lattice.bonds.incidence();
-  const index_t count = c.first[1] - c.first[0];
+  SorBench s(state);
+  const index_t count = s.c.first[1] - s.c.first[0];
   for (auto _ : state)
-    benchmark::DoNotOptimize(sor_colour_sweep(Threads{}, p, b, inc, Walls{}, BodyForce{},
-                                              c.members.data(), count, 1.1, 0.1));
-  hfbench::report_bandwidth(state, count, 176.0, probe_size(p.n), threads);
+    benchmark::DoNotOptimize(sor_colour_sweep(Threads{}, s.p, s.b, s.inc, Walls{}, BodyForce{},
+                                              s.c.members.data(), count, 1.1, 0.1));
+  hfbench::report_bandwidth(state, count, 176.0, probe_size(s.p.n), s.threads);
 }
 BENCHMARK(BM_sor_colour_sweep)->Apply(lattice_sizes);
 
