@@ -58,9 +58,9 @@ void BM_thomas(benchmark::State& state, bool along_x) {
   hfbench::ThreadScope scope(threads);
   LineSystem s(n, along_x);
   const index_t slots = 64;
-  std::vector<double> scratch(thomas_scratch_size<W>(n, slots));
   TridiagLinesView<double> v{s.lo.data(), s.di.data(), s.up.data(), s.rhs.data(), n, n,
                              along_x ? n : 1, along_x ? 1 : n};
+  std::vector<double> scratch(thomas_scratch_size<W>(v, slots));
   for (auto _ : state) {
     solve_tridiag_lines<W>(Threads{}, v, scratch.data(), slots);
     benchmark::ClobberMemory();
@@ -110,7 +110,7 @@ void BM_adi_sweep(benchmark::State& state, bool along_x) {
   const PressureCoeffView c = solver.prepare(g.view(), 0.0);
   std::vector<double> out(g.P.size());
   const index_t slots = 64;
-  std::vector<double> scratch(adi_scratch_size<W>(n, slots));
+  std::vector<double> scratch(adi_scratch_size<W>(n, n, along_x ? n : 1, slots));
   AdiSweepT<double> s = along_x ? adi_sweep_x(c, static_cast<const double*>(g.P.data()), out.data())
                                 : adi_sweep_y(c, static_cast<const double*>(g.P.data()), out.data());
   const FixedValues<double> vals = solver.fixed_values(0.0);
@@ -167,15 +167,12 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_thomas_x<1>)->Apply(sizes);
 BENCHMARK(BM_thomas_x<4>)->Apply(sizes);
-BENCHMARK(BM_thomas_y<8>)->Apply(sizes);
-BENCHMARK(BM_thomas_y<16>)->Apply(sizes);
+// Adjacent lines (y) are eliminated all of a work item's at once, row by row: W is unused.
+BENCHMARK(BM_thomas_y<1>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_x<1>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_x<4>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_x<8>)->Apply(sizes);
-BENCHMARK(BM_adi_sweep_y<8>)->Apply(sizes);
-BENCHMARK(BM_adi_sweep_y<16>)->Apply(sizes);
-BENCHMARK(BM_adi_sweep_y<32>)->Apply(sizes);
-BENCHMARK(BM_adi_sweep_y<64>)->Apply(sizes);
+BENCHMARK(BM_adi_sweep_y<1>)->Apply(sizes);
 BENCHMARK(BM_adi_step)->Apply(sizes);
 
 }  // namespace

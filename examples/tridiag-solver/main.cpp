@@ -33,10 +33,10 @@ double solve_and_check(hf::index_t count, hf::index_t length, std::ptrdiff_t lin
       if (k + 1 < length) r += upper[n] * x[at(l, k + 1)];
       rhs[n] = r;
     }
-  const hf::index_t slots = 16;  // parallel work items, each with W * length scratch values
-  std::vector<double> scratch(hf::thomas_scratch_size<W>(length, slots));
+  const hf::index_t slots = 16;  // parallel work items (runs of lines), each with its scratch
   hf::TridiagLinesView<double> v{lower.data(), diag.data(), upper.data(), rhs.data(),
                                  count, length, line_stride, elem_stride};
+  std::vector<double> scratch(hf::thomas_scratch_size<W>(v, slots));
   hf::solve_tridiag_lines<W>(hf::Threads{}, v, scratch.data(), slots);
   double err = 0;
   for (std::size_t n = 0; n < m; ++n) err = std::fmax(err, std::fabs(rhs[n] - x[n]));
@@ -50,8 +50,9 @@ int main() {
   // Line-major: line l is contiguous (rows of a row-major array).
   const double e1 = solve_and_check<4>(count, length, length, 1);
   // Interleaved: element k of all lines is contiguous (columns of a row-major array):
-  // line_stride 1, so W = 8 adjacent lines are eliminated in one vectorised loop.
-  const double e2 = solve_and_check<8>(count, length, 1, count);
+  // line_stride 1, so each work item eliminates its lines together, row by row, in one
+  // vectorised loop per row (W does not matter here).
+  const double e2 = solve_and_check<4>(count, length, 1, count);
   std::printf("tridiag-solver: %d lines of %d unknowns, max error line-major %.3g, interleaved %.3g\n",
               count, length, e1, e2);
   const bool ok = e1 < 1e-12 && e2 < 1e-12;

@@ -3,6 +3,7 @@
 // velocity, and bit-identical results on every space and thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -237,6 +238,41 @@ TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
     ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(b[k])) << k;
     ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(c[k])) << k;
   }
+}
+
+// The parallel two-level binning equals a plain stable sort by cell (ascending particle
+// index within a cell), on scrambled particles and on every space and thread count.
+TEST(Coupling, BinsAreAStableSortByCellOnEveryThreadCount) {
+  Lattice L = lattice_in_box(150, 1.0, 1.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<real> u(-0.1, 1.1);  // far moves, some outside the grid
+  for (index_t q = 0; q < L.particles.size(); q += 3) {
+    L.particles.x[q] = u(rng);
+    L.particles.y[q] = u(rng);
+  }
+  PressureGrid g = build_grid(1.0, 1.0, L.spec.spacing, 2.0);
+  const ParticleView p = L.particles.view();
+  const GridView gv = g.view();
+  const index_t n = p.n, cells = (gv.nx - 1) * (gv.ny - 1);
+  std::vector<index_t> cell(n), want(n);
+  for (index_t q = 0; q < n; ++q) {
+    const auto c = cell_position(p.x[q], p.y[q], gv.nx, gv.ny, gv.dx, gv.x0, gv.y0);
+    cell[q] = c.cj * (gv.nx - 1) + c.ci;
+    want[q] = q;
+  }
+  std::stable_sort(want.begin(), want.end(), [&](index_t a, index_t b) { return cell[a] < cell[b]; });
+  auto bin = [&](auto space, int threads) {
+    ThreadCountGuard guard(threads);
+    std::vector<index_t> scratch(n), first(cells + 1), sorted(n);
+    bin_particles(space, p, gv, CellBinsView{scratch.data(), first.data(), sorted.data(), n, cells});
+    for (index_t c = 0; c < cells; ++c)
+      for (index_t k = first[c]; k < first[c + 1]; ++k) EXPECT_EQ(cell[sorted[k]], c) << k;
+    EXPECT_EQ(first[cells], n);
+    return sorted;
+  };
+  EXPECT_EQ(bin(Serial{}, 1), want);
+  EXPECT_EQ(bin(eager(), 1), want);
+  EXPECT_EQ(bin(eager(), 2), want);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ std::vector<double> reference_sweep(const AdiSweepT<double>& s, const FixedValue
 template <int W, class Space>
 std::vector<double> fused_sweep(Space sp, AdiSweepT<double> s, const FixedValues<double>& vals,
                                 std::size_t m, index_t slots) {
-  std::vector<double> out(m, -1.0), scratch(adi_scratch_size<W>(s.length, slots));
+  std::vector<double> out(m, -1.0), scratch(adi_scratch_size<W>(s, slots));
   for (std::size_t q = 0; q < m; ++q)
     if (s.fixed[q]) out[q] = vals.v[s.fixed[q]];
   s.p_out = out.data();

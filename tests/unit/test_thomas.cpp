@@ -97,9 +97,9 @@ std::vector<double> reference(const Batch& b) {
 template <int W, class Space>
 std::vector<double> solve(Space sp, const Batch& b, index_t slots) {
   std::vector<double> x = b.rhs;
-  std::vector<double> scratch(thomas_scratch_size<W>(b.length, slots), 0.0);
   TridiagLinesView<double> v{b.lo.data(), b.di.data(), b.up.data(), x.data(),
                              b.count, b.length, b.line_stride, b.elem_stride};
+  std::vector<double> scratch(thomas_scratch_size<W>(v, slots), 0.0);
   solve_tridiag_lines<W>(sp, v, scratch.data(), slots);
   return x;
 }
@@ -165,6 +165,29 @@ TEST(ThomasLines, ShortAndSingleLines) {
   check_all<8>(1, 1, true, 0, 10);
   check_all<8>(3, 2, false, 0, 11);
   check_all<4>(5, 3, true, 1, 12);
+}
+
+// The two orders (adjacent lines row by row, separate lines in lockstep) do the same
+// arithmetic per line: the same systems laid out as rows and as columns give the same bits.
+TEST(ThomasLines, RowsAndColumnsOrdersGiveTheSameBits) {
+  const index_t count = 45, length = 38;
+  const Batch r = random_batch(count, length, false, 0, 13);
+  Batch c{count, length, 1, count, {}, {}, {}, {}};
+  const std::size_t m = static_cast<std::size_t>(count) * length;
+  c.lo.resize(m); c.di.resize(m); c.up.resize(m); c.rhs.resize(m);
+  for (index_t l = 0; l < count; ++l)
+    for (index_t k = 0; k < length; ++k) {
+      c.lo[c.at(l, k)] = r.lo[r.at(l, k)];
+      c.di[c.at(l, k)] = r.di[r.at(l, k)];
+      c.up[c.at(l, k)] = r.up[r.at(l, k)];
+      c.rhs[c.at(l, k)] = r.rhs[r.at(l, k)];
+    }
+  const auto xr = solve<4>(Serial{}, r, 3), xc = solve<4>(Serial{}, c, 3);
+  std::size_t differ = 0;
+  for (index_t l = 0; l < count; ++l)
+    for (index_t k = 0; k < length; ++k)
+      differ += std::memcmp(&xr[r.at(l, k)], &xc[c.at(l, k)], sizeof(double)) != 0;
+  EXPECT_EQ(differ, 0u);
 }
 
 TEST(ThomasLines, RawKernelOnOneLineIsExactForKnownSolution) {

@@ -60,17 +60,21 @@ template <class T>
 struct AdiStepScratchT {
   T* t_x = nullptr; T* t_y = nullptr; T* rc = nullptr; T* src = nullptr;  // nx*ny each
   T* p_star = nullptr;  // nx*ny: the intermediate level
-  T* lines = nullptr;   // adi_scratch_size<max(Wx, Wy)>(max(nx, ny), slots)
+  T* lines = nullptr;   // adi_line_scratch_size<Wx, Wy>(nx, ny, slots)
 };
 using AdiStepScratch = AdiStepScratchT<real>;
 
-// Default lockstep widths (bench_fluid): x sweep 4 rows, y sweep 8 adjacent columns.
+// Default lockstep widths (bench_fluid): the x sweep runs 4 rows in lockstep; the y sweep
+// eliminates a work item's adjacent columns together (its width is not used).
 inline constexpr int adi_width_x = 4;
 inline constexpr int adi_width_y = 8;
 
+// Line scratch of both sweeps (the larger of the two; they run one after the other).
 template <int Wx = adi_width_x, int Wy = adi_width_y>
 constexpr std::ptrdiff_t adi_line_scratch_size(index_t nx, index_t ny, index_t slots) {
-  return adi_scratch_size<(Wx > Wy ? Wx : Wy)>(nx > ny ? nx : ny, slots);
+  const std::ptrdiff_t x = adi_scratch_size<Wx>(ny, nx, nx, slots);
+  const std::ptrdiff_t y = adi_scratch_size<Wy>(nx, ny, 1, slots);
+  return x > y ? x : y;
 }
 // Values of scratch adi_step needs (one block, carved by adi_step_scratch).
 template <int Wx = adi_width_x, int Wy = adi_width_y>

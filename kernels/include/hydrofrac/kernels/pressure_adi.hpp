@@ -184,147 +184,239 @@ struct AdiSweepT {
   bool node_k = false;
 };
 
-// Scratch adi_half_step<W> needs for `slots` work items: 2 * W * length values per item
-// (eliminated upper diagonal and right-hand side, kept out of the strided grid arrays).
+// Scratch adi_half_step<W> needs for the sweep `s` split into `slots` work items: for
+// adjacent lines (line_stride == 1, the y sweep) one eliminated upper diagonal per unknown
+// plus one value per line (the eliminated right-hand side is kept in p_out); for separate
+// lines (the x sweep) 3 * W * length values per item (the row entries of W lines, which the
+// elimination then overwrites, kept out of the strided grid arrays).
 template <int W>
-constexpr std::ptrdiff_t adi_scratch_size(index_t length, index_t slots) {
-  return static_cast<std::ptrdiff_t>(2) * W * length * slots;
+constexpr std::ptrdiff_t adi_scratch_size(index_t count, index_t length,
+                                          std::ptrdiff_t line_stride, index_t slots) {
+  return line_stride == 1
+             ? static_cast<std::ptrdiff_t>(count) * (length + 1)
+             : static_cast<std::ptrdiff_t>(3) * W * length * (slots > 1 ? slots : 1);
+}
+template <int W, class T>
+constexpr std::ptrdiff_t adi_scratch_size(const AdiSweepT<T>& s, index_t slots) {
+  return adi_scratch_size<W>(s.count, s.length, s.line_stride, slots);
 }
 
 namespace detail {
 
-// Eliminates lines l0 .. l0+nw-1 of a sweep in lockstep. Row k of a line, in M-matrix form
+// Row k of a line, in M-matrix form
 //   -aw x[k-1] + (ex + aw + ae) x[k] - ae x[k+1] = rh,   aw, ae >= 0, ex = 1,
-// held rows: aw = ae = 0, ex = 1, rh = the value p_out holds on entry. The elimination keeps the diagonal excess
-// apart (pivot = e + ae, e = ex + aw * e_prev / pivot_prev >= ex): no pivot is formed by
-// cancellation, so lines with no-flow ends stay exact at any alpha (even alpha * eps > 1).
-// Adjacent: line_stride == 1 (unit-stride inner loop); Edge: the group holds the first or
-// last line (whose missing neighbour line is masked).
-template <int W, bool Adjacent, bool Edge, class T>
-inline void adi_group(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
-  const T* const pin_ = s.p_in;
-  T* const out_ = s.p_out;
-  const T* const ta_ = s.t_along;
-  const T* const tc_ = s.t_across;
-  const T* const rc_ = s.rc;
-  const T* const src_ = s.src;
-  const std::uint8_t* const fixed_ = s.fixed;
-  const std::ptrdiff_t es_ = s.elem_stride;
-  const std::ptrdiff_t ls_ = Adjacent ? 1 : s.line_stride;
-  const index_t len = s.length;
-  const T h_ = s.h, hs_ = s.hs;
-  const bool node_k_ = s.node_k;
-  const T nk = s.node_k ? T(1) : T(0);
-  // Per-line factors of the explicit (across) term: theta / w_across, and masks.
-  T fac[W], fn[W], fs[W];
-  std::ptrdiff_t on[W], os[W];
-  for (index_t w = 0; w < W; ++w) {
-    const index_t line = l0 + w;
-    const bool has_s = !Edge || line > 0, has_n = !Edge || line < s.count - 1;
-    fac[w] = s.theta * ((has_s && has_n) ? T(1) : T(2));
-    fn[w] = has_n ? T(1) : T(0);
-    fs[w] = has_s ? T(1) : T(0);
-    on[w] = has_n ? ls_ : 0;
-    os[w] = has_s ? ls_ : 0;
+// held rows: aw = ae = 0, ex = 1, rh = the value p_out holds on entry. The elimination keeps
+// the diagonal excess apart (pivot = e + ae, e = ex + aw * e_prev / pivot_prev >= ex): no
+// pivot is formed by cancellation, so lines with no-flow ends stay exact at any alpha (even
+// alpha * eps > 1).
+template <class T>
+struct AdiEntries {
+  T rh, ae, aw;
+};
+
+// A line's factor of the explicit (across) term, theta / w_across, and the masks of a
+// missing neighbour line (the sweep's first and last lines).
+template <class T>
+struct AcrossMask {
+  T fac, fn, fs;
+  std::ptrdiff_t on, os;
+};
+template <class T>
+inline AcrossMask<T> across_mask(const AdiSweepT<T>& s, index_t line, std::ptrdiff_t ls) {
+  const bool has_s = line > 0, has_n = line < s.count - 1;
+  return {s.theta * ((has_s && has_n) ? T(1) : T(2)), has_n ? T(1) : T(0),
+          has_s ? T(1) : T(0), has_n ? ls : 0, has_s ? ls : 0};
+}
+
+// The entries of node n (First, Last: the first or last element of its line; Edge: its
+// line's across neighbours may be missing, masked by m). `held_value` is p_out[n] on entry.
+// ls: offset to the next line; wofs / sofs: offset of the west / south face conductance
+// (0 for node-K, which reads the node's own value).
+template <bool First, bool Last, bool Edge, class T>
+inline AdiEntries<T> adi_entries(const AdiSweepT<T>& s, std::ptrdiff_t n, T held_value,
+                                 const AcrossMask<T>& m, std::ptrdiff_t ls, std::ptrdiff_t wofs,
+                                 std::ptrdiff_t sofs, T nk) {
+  constexpr T inv_wa = (First || Last) ? T(2) : T(1);
+  const T* __restrict pin = s.p_in;
+  const T* __restrict ta = s.t_along;
+  const T* __restrict tc = s.t_across;
+  const T p = pin[n];
+  T across;
+  if constexpr (Edge) {
+    const T tn = m.fn * tc[n];
+    const T ts = m.fs * (nk * tc[n] + (T(1) - nk) * tc[n - m.os]);
+    across = tn * (pin[n + m.on] - p) - ts * (p - pin[n - m.os]);
+  } else {
+    const T ts = tc[n - sofs];
+    across = tc[n] * (pin[n + ls] - p) - ts * (p - pin[n - ls]);
   }
-  T gp[W];
-  const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(l0) * s.line_stride;
-  // One row for all lines of the group; K_FIRST/K_LAST select the line-end rows.
-  auto rows = [&](index_t k, auto first_tag, auto last_tag) {
-    constexpr bool first = decltype(first_tag)::value, last = decltype(last_tag)::value;
-    constexpr T inv_wa = (first || last) ? T(2) : T(1);
-    const std::ptrdiff_t bk = base + k * es_;
-    T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * W;
-    T* __restrict dw = cw + static_cast<std::ptrdiff_t>(len + k) * W;
-    // Locals (not closure members) so the vectoriser sees no aliasing with the stores.
-    const T* __restrict pin = pin_;
-    T* __restrict out = out_;
-    const T* __restrict ta = ta_;
-    const T* __restrict tc = tc_;
-    const T* __restrict rcp = rc_;
-    const T* __restrict srcp = src_;
-    const std::uint8_t* __restrict fixed = fixed_;
-    T* __restrict gpw = gp;
-    const T h = h_, hs = hs_;
-    const std::ptrdiff_t es = es_, ls = ls_;
-    // node-K reads the node's own value for the west/south face (one load either way).
-    const std::ptrdiff_t wofs = node_k_ ? 0 : es, sofs = node_k_ ? 0 : ls;
-#pragma omp simd
-    for (index_t w = 0; w < nw; ++w) {
-      const std::ptrdiff_t n = bk + w * ls;
-      const T p = pin[n];
-      T across;
-      if constexpr (Edge) {
-        const T tn = fn[w] * tc[n];
-        const T ts = fs[w] * (nk * tc[n] + (T(1) - nk) * tc[n - os[w]]);
-        across = tn * (pin[n + on[w]] - p) - ts * (p - pin[n - os[w]]);
-      } else {
-        const T ts = tc[n - sofs];
-        across = tc[n] * (pin[n + ls] - p) - ts * (p - pin[n - ls]);
-      }
-      const T hr = h * rcp[n];
-      const bool held = fixed[n] != 0;
-      const T rh = held ? out[n] : p + fac[w] * hr * across + hs * srcp[n];
-      const T te = last ? T(0) : ta[n];
-      T tw = T(0);
-      if constexpr (!first) tw = ta[n - wofs];
-      const T ae = held ? T(0) : hr * inv_wa * te;
-      const T aw = held ? T(0) : hr * inv_wa * tw;
-      T e = T(1), r = rh;
-      if constexpr (!first) {
-        e = T(1) + aw * gpw[w];
-        r = rh + aw * dw[w - W];
-      }
-      const T inv = T(1) / (e + ae);
-      c[w] = ae * inv;
-      gpw[w] = e * inv;
-      dw[w] = r * inv;
-    }
-  };
+  const T hr = s.h * s.rc[n];
+  const bool held = s.fixed[n] != 0;
+  const T rh = held ? held_value : p + m.fac * hr * across + s.hs * s.src[n];
+  const T te = Last ? T(0) : ta[n];
+  T tw = T(0);
+  if constexpr (!First) tw = ta[n - wofs];
+  const T ae = held ? T(0) : hr * inv_wa * te;
+  const T aw = held ? T(0) : hr * inv_wa * tw;
+  return {rh, ae, aw};
+}
+
+// Calls f(k, first_tag, last_tag) for k = 0 .. len-1 with compile-time end flags.
+template <class F>
+inline void for_line_rows(index_t len, F&& f) {
   using yes = std::true_type;
   using no = std::false_type;
   if (len == 1) {
-    rows(0, yes{}, yes{});
+    f(index_t(0), yes{}, yes{});
     return;
   }
-  rows(0, yes{}, no{});
-  for (index_t k = 1; k < len - 1; ++k) rows(k, no{}, no{});
-  rows(len - 1, no{}, yes{});
-  // (declared after `rows`, whose locals of the same names must not shadow them)
-  const std::ptrdiff_t es = es_, ls = ls_;
-  T* const out = out_;
-  // Back substitution in the (cache-resident) scratch; each solution value is stored once.
-  {
-    T* __restrict d = cw + static_cast<std::ptrdiff_t>(len - 1 + len) * W;
-    const std::ptrdiff_t bk = base + static_cast<std::ptrdiff_t>(len - 1) * es;
-#pragma omp simd
-    for (index_t w = 0; w < nw; ++w) out[bk + w * ls] = d[w];
-  }
-  for (index_t k = len - 2; k >= 0; --k) {
-    const T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * W;
-    T* __restrict d = cw + static_cast<std::ptrdiff_t>(len + k) * W;
-    const T* __restrict dn = d + W;
-    const std::ptrdiff_t bk = base + k * es;
+  f(index_t(0), yes{}, no{});
+  for (index_t k = 1; k < len - 1; ++k) f(k, no{}, no{});
+  f(len - 1, no{}, yes{});
+}
+
+// Adjacent lines (line_stride == 1, the y sweep): lines l0 .. l0+nw-1 eliminated together,
+// row by row, each row one unit-stride vectorised loop over the lines (streams like
+// STREAM). cw holds the eliminated upper diagonal c[k*nw + w] and e/pivot of each line (nw
+// values after them); the eliminated right-hand side is kept in p_out. Edge: the group is
+// the sweep's first or last line alone.
+template <bool Edge, class T>
+inline void adi_rows_adjacent(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
+  const index_t len = s.length;
+  const std::ptrdiff_t es = s.elem_stride;
+  const std::ptrdiff_t wofs = s.node_k ? 0 : es, sofs = s.node_k ? 0 : 1;
+  const T nk = s.node_k ? T(1) : T(0);
+  const AcrossMask<T> m =
+      Edge ? across_mask(s, l0, 1) : AcrossMask<T>{s.theta, T(1), T(1), 1, 1};
+  T* const gp_ = cw + static_cast<std::ptrdiff_t>(nw) * len;
+  for_line_rows(len, [&](index_t k, auto first_tag, auto last_tag) {
+    constexpr bool first = decltype(first_tag)::value, last = decltype(last_tag)::value;
+    const std::ptrdiff_t bk = static_cast<std::ptrdiff_t>(l0) + k * es;
+    T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * nw;
+    T* __restrict d = s.p_out + bk;
+    const T* __restrict dprev = first ? d : d - es;
+    T* __restrict gp = gp_;
 #pragma omp simd
     for (index_t w = 0; w < nw; ++w) {
-      const T x = d[w] + c[w] * dn[w];
-      d[w] = x;
-      out[bk + w * ls] = x;
+      const AdiEntries<T> a = adi_entries<first, last, Edge>(s, bk + w, d[w], m, 1, wofs, sofs, nk);
+      T e = T(1), r = a.rh;
+      if constexpr (!first) {
+        e = T(1) + a.aw * gp[w];
+        r = a.rh + a.aw * dprev[w];
+      }
+      const T inv = T(1) / (e + a.ae);
+      c[w] = a.ae * inv;
+      gp[w] = e * inv;
+      d[w] = r * inv;
+    }
+  });
+  // Back substitution; the last row's eliminated rhs is already its solution.
+  for (index_t k = len - 2; k >= 0; --k) {
+    const T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * nw;
+    T* __restrict x = s.p_out + static_cast<std::ptrdiff_t>(l0) + k * es;
+    const T* __restrict xn = x + es;
+#pragma omp simd
+    for (index_t w = 0; w < nw; ++w) x[w] = x[w] + c[w] * xn[w];
+  }
+}
+
+// Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in
+// one vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * len),
+// then the W recurrences in lockstep (independent chains hide the division's latency; no
+// `omp simd` across them: the lines are far apart, and forced vectors need gathers),
+// overwriting ae with the eliminated upper diagonal and rh with the eliminated rhs, then
+// the solution. Edge: the group holds the sweep's first or last line.
+template <int W, bool Edge, class T>
+inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
+  const index_t len = s.length;
+  const std::ptrdiff_t es = s.elem_stride, ls = s.line_stride;
+  const std::ptrdiff_t wofs = s.node_k ? 0 : es, sofs = s.node_k ? 0 : ls;
+  const T nk = s.node_k ? T(1) : T(0);
+  const std::ptrdiff_t L = len;
+  for (index_t w = 0; w < nw; ++w) {
+    const index_t line = l0 + w;
+    const AcrossMask<T> m =
+        Edge ? across_mask(s, line, ls) : AcrossMask<T>{s.theta, T(1), T(1), ls, ls};
+    const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(line) * ls;
+    T* __restrict rh = cw + 3 * w * L;
+    T* __restrict ae = rh + L;
+    T* __restrict aw = ae + L;
+    const T* __restrict held = s.p_out;
+    auto one = [&](index_t k, auto first_tag, auto last_tag) {
+      constexpr bool first = decltype(first_tag)::value, last = decltype(last_tag)::value;
+      const std::ptrdiff_t n = base + k * es;
+      const AdiEntries<T> a = adi_entries<first, last, Edge>(s, n, held[n], m, ls, wofs, sofs, nk);
+      rh[k] = a.rh; ae[k] = a.ae; aw[k] = a.aw;
+    };
+    using yes = std::true_type;
+    using no = std::false_type;
+    if (len == 1) {
+      one(0, yes{}, yes{});
+      continue;
+    }
+    one(0, yes{}, no{});
+#pragma omp simd
+    for (index_t k = 1; k < len - 1; ++k) {
+      const std::ptrdiff_t n = base + k * es;
+      const AdiEntries<T> a = adi_entries<false, false, Edge>(s, n, held[n], m, ls, wofs, sofs, nk);
+      rh[k] = a.rh; ae[k] = a.ae; aw[k] = a.aw;
+    }
+    one(len - 1, no{}, yes{});
+  }
+  // Elimination, the W lines in lockstep.
+  T gp[W];
+  for (index_t w = 0; w < nw; ++w) {
+    T* __restrict rh = cw + 3 * w * L;
+    T* __restrict ae = rh + L;
+    const T inv = T(1) / (T(1) + ae[0]);
+    ae[0] = ae[0] * inv;
+    gp[w] = T(1) * inv;
+    rh[0] = rh[0] * inv;
+  }
+  for (index_t k = 1; k < len; ++k) {
+    for (index_t w = 0; w < nw; ++w) {
+      T* __restrict rh = cw + 3 * w * L;
+      T* __restrict ae = rh + L;
+      const T* __restrict aw = ae + L;
+      const T e = T(1) + aw[k] * gp[w];
+      const T r = rh[k] + aw[k] * rh[k - 1];
+      const T inv = T(1) / (e + ae[k]);
+      ae[k] = ae[k] * inv;
+      gp[w] = e * inv;
+      rh[k] = r * inv;
+    }
+  }
+  // Back substitution; each solution value is stored once.
+  T* __restrict out = s.p_out;
+  for (index_t w = 0; w < nw; ++w)
+    out[static_cast<std::ptrdiff_t>(l0 + w) * ls + (L - 1) * es] = cw[3 * w * L + L - 1];
+  for (index_t k = len - 2; k >= 0; --k) {
+    for (index_t w = 0; w < nw; ++w) {
+      T* __restrict d = cw + 3 * w * L;
+      const T* __restrict c = d + L;
+      const T x = d[k] + c[k] * d[k + 1];
+      d[k] = x;
+      out[static_cast<std::ptrdiff_t>(l0 + w) * ls + k * es] = x;
     }
   }
 }
 
 }  // namespace detail
 
-// The fused half step: coefficients are formed on the fly and W adjacent lines are
-// eliminated in lockstep (unit-stride across lines for the y sweep); each of `slots` work
-// items owns 2*W*length scratch values (one run of groups, so it stays in cache).
+// The fused half step: the coefficients of each row are formed on the fly. Separate lines
+// (the x sweep) are eliminated W at a time in lockstep, adjacent lines (the y sweep) all of
+// a work item's lines together, row by row. The lines are dealt in contiguous runs to
+// `slots` work items (adjacent lines: at most one per thread, since wider rows stream
+// better), each with its own part of `scratch` (adi_scratch_size<W>(s, slots) values).
 // Bit-identical for any space, thread count and slot count.
 template <int W, class Space, class T>
 void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
   static_assert(W >= 1);
   if (s.count <= 0 || s.length <= 0) return;
-  const index_t groups = (s.count + W - 1) / W;
+  const bool adjacent = s.line_stride == 1;
+  const index_t unit = adjacent ? 1 : W;  // lines are dealt in whole groups of `unit`
+  const index_t groups = (s.count + unit - 1) / unit;
+  if (adjacent) slots = std::min<index_t>(slots, std::max(1, thread_count()));
   slots = std::max<index_t>(1, std::min(slots, groups));
   if constexpr (std::is_same_v<Space, Threads>)
     space.min_parallel =
@@ -332,18 +424,31 @@ void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
   parallel_for(space, slots, [=](index_t q) {
     const index_t g0 = static_cast<index_t>(static_cast<long long>(groups) * q / slots);
     const index_t g1 = static_cast<index_t>(static_cast<long long>(groups) * (q + 1) / slots);
-    T* cw = scratch + static_cast<std::ptrdiff_t>(q) * 2 * W * s.length;
+    if (adjacent) {
+      // Lines a .. b-1; the sweep's first and last lines each alone (masked neighbours).
+      index_t a = g0, b = g1;
+      const std::ptrdiff_t per_line = static_cast<std::ptrdiff_t>(s.length) + 1;
+      T* cw = scratch + a * per_line;
+      if (a < b && a == 0) {
+        detail::adi_rows_adjacent<true>(s, 0, 1, cw);
+        cw += per_line;
+        ++a;
+      }
+      const bool last = a < b && b == s.count;
+      if (last) --b;
+      if (a < b) {
+        detail::adi_rows_adjacent<false>(s, a, b - a, cw);
+        cw += (b - a) * per_line;
+      }
+      if (last) detail::adi_rows_adjacent<true>(s, b, 1, cw);
+      return;
+    }
+    T* cw = scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * s.length;
     for (index_t g = g0; g < g1; ++g) {
       const index_t l0 = g * W;
       const index_t nw = std::min<index_t>(W, s.count - l0);
-      const bool edge = l0 == 0 || l0 + nw == s.count;
-      if (s.line_stride == 1) {
-        if (edge) detail::adi_group<W, true, true>(s, l0, nw, cw);
-        else detail::adi_group<W, true, false>(s, l0, nw, cw);
-      } else {
-        if (edge) detail::adi_group<W, false, true>(s, l0, nw, cw);
-        else detail::adi_group<W, false, false>(s, l0, nw, cw);
-      }
+      if (l0 == 0 || l0 + nw == s.count) detail::adi_rows_separate<W, true>(s, l0, nw, cw);
+      else detail::adi_rows_separate<W, false>(s, l0, nw, cw);
     }
   });
 }

@@ -1,7 +1,16 @@
 // Batched tridiagonal solves by the Thomas algorithm (no pivoting: for diagonally dominant
 // or M-matrix systems, as the ADI half steps of eq. 9 produce). A raw pointer-plus-stride
-// per-line solver `thomas_lines<W>` (serial; W lines advance in lockstep so the inner loop
-// runs across lines and vectorises when lines are adjacent) and a typed parallel front end.
+// per-line solver `thomas_lines<W>` (serial) and a typed parallel front end. Two orders,
+// chosen by the layout, with the same arithmetic per line (so the same bits):
+//   adjacent lines (line_stride == 1, e.g. the columns of a row-major grid): every line of
+//     the batch is eliminated together, row by row; each row is a unit-stride vectorised
+//     loop over the lines, so the arrays stream like a STREAM kernel (narrow lockstep groups
+//     instead read a few cache lines per row at a large stride, at a third of the speed).
+//     The eliminated right-hand side is kept in rhs, the eliminated upper diagonal in
+//     scratch (one value per unknown).
+//   separate lines (e.g. the rows of a row-major grid): W lines advance in lockstep as W
+//     independent recurrences (which hide the division's latency; no `omp simd` across them:
+//     forced vectors over far-apart lines need gathers, measured 2x slower).
 #pragma once
 #include <algorithm>
 #include <cstddef>
@@ -12,15 +21,14 @@ namespace hf {
 
 namespace detail {
 
-template <int W, bool Adjacent, class T>
-inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t line_stride_,
-                         std::ptrdiff_t es, const T* __restrict lo, const T* __restrict di,
+// Separate lines: W in lockstep. scratch: eliminated upper diagonal c[k*W + w], then
+// eliminated rhs d[(length + k)*W + w] (kept out of the strided arrays, which are then read
+// once and written once).
+template <int W, class T>
+inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t ls, std::ptrdiff_t es,
+                         const T* __restrict lo, const T* __restrict di,
                          const T* __restrict up, T* __restrict r, T* __restrict scratch) {
-  const std::ptrdiff_t ls = Adjacent ? 1 : line_stride_;
-  // scratch: eliminated upper diagonal c[k*W + w], then eliminated rhs d[(length + k)*W + w]
-  // (kept out of the strided arrays, which are then read once and written once).
   T* __restrict dd = scratch + static_cast<std::ptrdiff_t>(length) * W;
-#pragma omp simd
   for (index_t w = 0; w < nw; ++w) {
     const std::ptrdiff_t o = w * ls;
     const T inv = T(1) / di[o];
@@ -33,7 +41,6 @@ inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t line_stride_
     const T* __restrict cp = scratch + static_cast<std::ptrdiff_t>(k - 1) * W;
     T* __restrict d = dd + static_cast<std::ptrdiff_t>(k) * W;
     const T* __restrict dp = dd + static_cast<std::ptrdiff_t>(k - 1) * W;
-#pragma omp simd
     for (index_t w = 0; w < nw; ++w) {
       const std::ptrdiff_t o = w * ls;
       const T l = lo[o + ok];
@@ -45,7 +52,6 @@ inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t line_stride_
   {
     const T* __restrict d = dd + static_cast<std::ptrdiff_t>(length - 1) * W;
     const std::ptrdiff_t ok = static_cast<std::ptrdiff_t>(length - 1) * es;
-#pragma omp simd
     for (index_t w = 0; w < nw; ++w) r[w * ls + ok] = d[w];
   }
   for (index_t k = length - 2; k >= 0; --k) {
@@ -53,7 +59,6 @@ inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t line_stride_
     const T* __restrict c = scratch + static_cast<std::ptrdiff_t>(k) * W;
     T* __restrict d = dd + static_cast<std::ptrdiff_t>(k) * W;
     const T* __restrict dn = d + W;
-#pragma omp simd
     for (index_t w = 0; w < nw; ++w) {
       const T x = d[w] - c[w] * dn[w];
       d[w] = x;
@@ -62,33 +67,81 @@ inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t line_stride_
   }
 }
 
+// Adjacent lines: `nw` lines (line w at element offset w), eliminated row by row; c holds
+// nw * length values (c[k*nw + w]), the eliminated rhs stays in r.
+template <class T>
+inline void thomas_rows(index_t nw, index_t length, std::ptrdiff_t es, const T* __restrict lo,
+                        const T* __restrict di, const T* __restrict up, T* __restrict r,
+                        T* __restrict c) {
+#pragma omp simd
+  for (index_t w = 0; w < nw; ++w) {
+    const T inv = T(1) / di[w];
+    c[w] = up[w] * inv;
+    r[w] = r[w] * inv;
+  }
+  for (index_t k = 1; k < length; ++k) {
+    const std::ptrdiff_t ok = k * es;
+    T* __restrict ck = c + static_cast<std::ptrdiff_t>(k) * nw;
+    const T* __restrict cp = ck - nw;
+    const T* __restrict lk = lo + ok;
+    const T* __restrict dk = di + ok;
+    const T* __restrict uk = up + ok;
+    T* __restrict rk = r + ok;
+    const T* __restrict rp = r + ok - es;
+#pragma omp simd
+    for (index_t w = 0; w < nw; ++w) {
+      const T l = lk[w];
+      const T inv = T(1) / (dk[w] - l * cp[w]);
+      ck[w] = uk[w] * inv;
+      rk[w] = (rk[w] - l * rp[w]) * inv;
+    }
+  }
+  for (index_t k = length - 2; k >= 0; --k) {
+    const T* __restrict ck = c + static_cast<std::ptrdiff_t>(k) * nw;
+    T* __restrict rk = r + k * es;
+    const T* __restrict rn = rk + es;
+#pragma omp simd
+    for (index_t w = 0; w < nw; ++w) rk[w] = rk[w] - ck[w] * rn[w];
+  }
+}
+
 }  // namespace detail
 
-// Solves `count` independent tridiagonal systems of `length` unknowns, serially, W lines at
-// a time in lockstep. Element k of line l of each array is at [l*line_stride + k*elem_stride]:
+// Scratch values thomas_lines<W> needs: one per unknown for adjacent lines
+// (line_stride == 1), 2*W*length otherwise.
+template <int W>
+constexpr std::ptrdiff_t thomas_lines_scratch_size(index_t count, index_t length,
+                                                   std::ptrdiff_t line_stride) {
+  return line_stride == 1 ? static_cast<std::ptrdiff_t>(count) * length
+                          : static_cast<std::ptrdiff_t>(2) * W * length;
+}
+
+// Solves `count` independent tridiagonal systems of `length` unknowns, serially. Element k
+// of line l of each array is at [l*line_stride + k*elem_stride]:
 //   lower[k] x[k-1] + diag[k] x[k] + upper[k] x[k+1] = rhs[k]   (lower[0], upper[length-1]
-// are ignored). The solution overwrites rhs. `scratch` holds 2*W*length values (the
-// eliminated upper diagonal and right-hand side, stored [k*W + w] and [(length+k)*W + w]). With line_stride == 1 (lines adjacent in
-// memory, e.g. columns of a row-major grid) the W-wide inner loop is unit-stride and
-// vectorises. Each line's arithmetic does not depend on W, count or the other lines.
+// are ignored). The solution overwrites rhs; `scratch` holds
+// thomas_lines_scratch_size<W>(count, length, line_stride) values. Adjacent lines
+// (line_stride == 1) are eliminated all together row by row; others W at a time in
+// lockstep. Each line's arithmetic does not depend on W, count, the order or the other lines.
 template <int W, class T>
 inline void thomas_lines(index_t count, index_t length, std::ptrdiff_t line_stride,
                          std::ptrdiff_t elem_stride, const T* lower, const T* diag,
                          const T* upper, T* rhs, T* scratch) {
   static_assert(W >= 1, "lines per group must be positive");
+  if (count <= 0 || length <= 0) return;
+  if (line_stride == 1) {
+    detail::thomas_rows(count, length, elem_stride, lower, diag, upper, rhs, scratch);
+    return;
+  }
   for (index_t l0 = 0; l0 < count; l0 += W) {
     const index_t nw = std::min<index_t>(W, count - l0);
     const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(l0) * line_stride;
-    if (line_stride == 1)
-      detail::thomas_group<W, true>(nw, length, line_stride, elem_stride, lower + base,
-                                    diag + base, upper + base, rhs + base, scratch);
-    else
-      detail::thomas_group<W, false>(nw, length, line_stride, elem_stride, lower + base,
-                                     diag + base, upper + base, rhs + base, scratch);
+    detail::thomas_group<W>(nw, length, line_stride, elem_stride, lower + base, diag + base,
+                            upper + base, rhs + base, scratch);
   }
 }
 
-// One tridiagonal system of `length` unknowns in contiguous arrays (scratch: length values).
+// One tridiagonal system of `length` unknowns in contiguous arrays (scratch: 2*length values).
 template <class T>
 inline void thomas_solve(index_t length, const T* lower, const T* diag, const T* upper, T* rhs,
                          T* scratch) {
@@ -101,8 +154,8 @@ inline void thomas_solve(index_t length, const T* lower, const T* diag, const T*
 //   lines along x (rows):    count = ny, length = nx, line_stride = nx, elem_stride = 1
 //   lines along y (columns): count = nx, length = ny, line_stride = 1,  elem_stride = nx
 //   separate contiguous systems packed one after another: line_stride = length, elem_stride = 1
-// Use W = 1 on a GPU (one line per work item); on a CPU W = 4..8 for contiguous lines and
-// 8..32 for interleaved ones (line_stride == 1), which vectorise across lines.
+// W is the lockstep width for separate lines (4 on a CPU; 1 on a GPU, one line per work
+// item); adjacent lines ignore it.
 template <class T>
 struct TridiagLinesView {
   const T* lower = nullptr;
@@ -113,22 +166,27 @@ struct TridiagLinesView {
   std::ptrdiff_t line_stride = 0, elem_stride = 0;
 };
 
-// Scratch values solve_tridiag_lines<W> needs for `slots` work items of a batch with lines
-// of `length` unknowns.
-template <int W>
-constexpr std::ptrdiff_t thomas_scratch_size(index_t length, index_t slots) {
-  return static_cast<std::ptrdiff_t>(2) * W * length * slots;
+// Scratch values solve_tridiag_lines<W> needs for the batch `s` split into `slots` work
+// items: one per unknown for adjacent lines, 2*W*length per item otherwise.
+template <int W, class T>
+constexpr std::ptrdiff_t thomas_scratch_size(const TridiagLinesView<T>& s, index_t slots) {
+  return s.line_stride == 1 ? thomas_lines_scratch_size<W>(s.count, s.length, 1)
+                            : thomas_lines_scratch_size<W>(s.count, s.length, s.line_stride) *
+                                  std::max<index_t>(slots, 1);
 }
 
-// Solves every line of `s` in parallel: the groups of W lines are dealt in contiguous runs
-// to `slots` work items, each with its own 2*W*length scratch (so it stays in cache); scratch
-// holds thomas_scratch_size<W>(s.length, slots) values. No pivoting: the systems must be
-// diagonally dominant (or M-matrices). No allocation; no checks (a zero pivot gives inf/nan).
-// The result is bit-identical for any space, thread count and slot count.
+// Solves every line of `s` in parallel: the lines are dealt in contiguous runs (whole groups
+// of W; adjacent lines: at most one run per thread, since wider rows stream better) to
+// `slots` work items, each with its own part of the scratch, which holds
+// thomas_scratch_size<W>(s, slots) values. No pivoting: the systems must be diagonally
+// dominant (or M-matrices). No allocation; no checks (a zero pivot gives inf/nan). The
+// result is bit-identical for any space, thread count and slot count.
 template <int W, class Space, class T>
 void solve_tridiag_lines(Space space, TridiagLinesView<T> s, T* scratch, index_t slots) {
   if (s.count <= 0 || s.length <= 0) return;
+  const bool adjacent = s.line_stride == 1;
   const index_t groups = (s.count + W - 1) / W;
+  if (adjacent) slots = std::min<index_t>(slots, std::max(1, thread_count()));
   slots = std::max<index_t>(1, std::min(slots, groups));
   if constexpr (std::is_same_v<Space, Threads>)
     space.min_parallel =
@@ -139,9 +197,10 @@ void solve_tridiag_lines(Space space, TridiagLinesView<T> s, T* scratch, index_t
     const index_t l0 = g0 * W, l1 = std::min(s.count, g1 * W);
     if (l1 <= l0) return;
     const std::ptrdiff_t off = static_cast<std::ptrdiff_t>(l0) * s.line_stride;
+    T* work = adjacent ? scratch + static_cast<std::ptrdiff_t>(l0) * s.length
+                       : scratch + static_cast<std::ptrdiff_t>(q) * 2 * W * s.length;
     thomas_lines<W>(l1 - l0, s.length, s.line_stride, s.elem_stride, s.lower + off,
-                    s.diag + off, s.upper + off, s.rhs + off,
-                    scratch + static_cast<std::ptrdiff_t>(q) * 2 * W * s.length);
+                    s.diag + off, s.upper + off, s.rhs + off, work);
   });
 }
 
