@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run->add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   run->add_flag("--force", opt.force, "overwrite the outputs of an existing run directory");
-  run->add_flag("--quiet,-q", quiet, "no progress output");
+  run->add_flag("--quiet,-q", quiet, "no progress lines (a failure's diagnosis is still printed)");
   run->add_flag("--no-images", no_images, "do not draw PNG pictures");
 
   auto* resume = app.add_subcommand("resume", "continue a run from its checkpoint");
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   resume->add_option("DIR", resume_dir, "run directory holding checkpoint.h5")->required();
   resume->add_option("--steps", steps, "total steps (extends the run)")->check(CLI::NonNegativeNumber);
   resume->add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  resume->add_flag("--quiet,-q", quiet, "no progress output");
+  resume->add_flag("--quiet,-q", quiet, "no progress lines (a failure's diagnosis is still printed)");
   resume->add_flag("--no-images", no_images, "do not draw PNG pictures");
 
   auto* scenes = app.add_subcommand("scenes", "list the built-in scenes, or print one as TOML");

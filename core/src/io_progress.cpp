@@ -80,7 +80,12 @@ void ProgressReporter::finish(const ProgressState& s, double now_s) {
 }
 
 void ProgressReporter::message(const std::string& text) {
-  if (mode_ == ProgressMode::quiet || !out_) return;
+  if (mode_ == ProgressMode::quiet) return;
+  diagnosis(text);
+}
+
+void ProgressReporter::diagnosis(const std::string& text) {
+  if (!out_) return;
   if (line_open_) {
     std::fprintf(out_, "\r%s\r", std::string(last_len_, ' ').c_str());
     line_open_ = false;

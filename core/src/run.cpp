@@ -77,7 +77,7 @@ class RunLoop {
         if (io::stop_requested() && !last) {  // at the last step: just complete
           checkpoint();
           progress_.finish({n, sim_->time(), sim_->broken_count()});
-          progress_.message(std::string("hydrofrac: stopped by ") + io::stop_signal_name() +
+          progress_.diagnosis(std::string("hydrofrac: stopped by ") + io::stop_signal_name() +
                             " at step " + std::to_string(n) + "; checkpoint written. Resume with:\n" +
                             "  hydrofrac resume " + dir_.root.string());
           io::uninstall_stop_handlers();
@@ -88,7 +88,7 @@ class RunLoop {
       history_.flush();
       events_.flush();
       progress_.finish({sim_->step_index(), sim_->time(), sim_->broken_count()});
-      progress_.message(
+      progress_.diagnosis(
           std::string("hydrofrac: run stopped: ") + e.what() +
           (checkpoint_step_ >= 0
                ? "\n  the last good checkpoint (step " + std::to_string(checkpoint_step_) +

@@ -426,6 +426,11 @@ TEST(ProgramRun, RelaxationThatCannotConvergeStopsWithADiagnosis) {
   EXPECT_EQ(again.status, 3) << again.err;
   EXPECT_EQ(read_text(d / "FAILED"), failed);
   EXPECT_EQ(CheckpointReader(d / "checkpoint.h5").scalar_int("sim/step"), k);
+  // --quiet silences progress, not the diagnosis.
+  const Result quiet = run_app({"resume", d.string(), "--no-images", "--quiet"});
+  EXPECT_EQ(quiet.status, 3) << quiet.err;
+  EXPECT_NE(quiet.err.find("relaxation did not converge"), std::string::npos) << quiet.err;
+  EXPECT_EQ(quiet.err.find("steps/s"), std::string::npos) << quiet.err;
 }
 
 TEST(ProgramRun, TimeBasedCheckpointsAreWrittenWithoutAStepInterval) {

@@ -199,8 +199,12 @@ TEST(Progress, TerminalModeRewritesOneLineAndQuietPrintsNothing) {
   ProgressReporter q(100, 0, ProgressMode::quiet, g);
   q.update({1, 0, 0}, 0);
   q.message("x");
+  q.diagnosis("y");
   q.finish({100, 0, 0}, 1);
-  EXPECT_EQ(std::ftell(g), 0);
+  std::rewind(g);
+  std::string quiet(64, '\0');
+  quiet.resize(std::fread(quiet.data(), 1, quiet.size(), g));
+  EXPECT_EQ(quiet, "y\n") << "quiet: no progress or messages, but diagnoses";
   std::fclose(g);
   EXPECT_EQ(ProgressReporter::format_duration(45), "45s");
   EXPECT_EQ(ProgressReporter::format_duration(7500), "2h05m");

@@ -1,6 +1,7 @@
 // Progress of a long run: on a terminal one line rewritten in place (step, simulated time,
 // broken springs, steps/s, time left); otherwise a plain log line every log_interval seconds;
-// nothing in quiet mode.
+// nothing else in quiet mode but diagnoses (a failed run's cause, how to resume after
+// Ctrl-C), which are printed in every mode.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -29,8 +30,11 @@ class ProgressReporter {
   // Prints the final state (and ends the terminal line).
   void finish(const ProgressState& s);
   void finish(const ProgressState& s, double now_s);
-  // Writes a message on its own line (clearing the terminal progress line first).
+  // Writes a message on its own line (clearing the terminal progress line first); not in
+  // quiet mode.
   void message(const std::string& text);
+  // Like message, in every mode: quiet silences progress, not diagnoses.
+  void diagnosis(const std::string& text);
 
   ProgressMode mode() const { return mode_; }
   // "step 1200/5000  t = 3.2e+03 s  broken 57  41.3 steps/s  ETA 1m32s"
