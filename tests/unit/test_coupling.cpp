@@ -240,8 +240,8 @@ TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
   }
 }
 
-// The parallel two-level binning equals a plain stable sort by cell (ascending particle
-// index within a cell), on scrambled particles and on every space and thread count.
+// The binning equals a plain stable sort by cell (ascending particle index within a cell),
+// on scrambled particles and on every space and thread count.
 TEST(Coupling, BinsAreAStableSortByCellOnEveryThreadCount) {
   Lattice L = lattice_in_box(150, 1.0, 1.0);
   std::mt19937_64 rng(5);

@@ -7,7 +7,6 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -17,7 +16,7 @@ namespace hf {
 // Particles sorted by grid cell (CSR). Cell (ci, cj), ci in [0, nx-1), cj in [0, ny-1), is
 // the square between nodes (ci, cj) and (ci+1, cj+1); its index is cj*(nx-1) + ci.
 struct CellBinsView {
-  index_t* cell = nullptr;      // n_particles: scratch of the binning (its band order)
+  index_t* cell = nullptr;      // n_particles: cell of each particle
   index_t* first = nullptr;     // n_cells + 1 offsets into sorted
   index_t* sorted = nullptr;    // n_particles: particle indices, by cell, ascending within
   index_t n_particles = 0;
@@ -49,86 +48,28 @@ inline T tent_weight(T fx, T fy, index_t di, index_t dj) {
   return (di ? fx : T(1) - fx) * (dj ? fy : T(1) - fy);
 }
 
-// Bins the particles by cell: a stable, two-level counting sort that runs in parallel and
-// gives the same result as a serial one on any thread count. The particles are cut into
-// bin_chunks fixed runs and the cell rows into bin_bands fixed bands: (1) each run counts
-// its particles per band; (2) each run writes its particle indices, in order, to its slot
-// of the band-ordered list (in bins.cell); (3) each band counting-sorts its part of that
-// list by cell into bins.sorted and bins.first (a band owns a contiguous range of cells).
-// bins.cell, bins.first and bins.sorted must hold n_particles, (nx-1)(ny-1)+1 and
-// n_particles entries. Host-side driver (a small count table on the stack).
-inline constexpr index_t bin_chunks = 32, bin_bands = 32;
-
+// Bins the particles by cell: a stable counting sort on the calling thread (O(n); the cell
+// index pass runs on `s`). Measured at 1.15e6 particles: 2.6 ms, a tenth of the deposit
+// that follows; a two-level parallel counting sort (runs x bands) was 5x slower on one
+// thread and no faster on two, so the sort stays serial. bins.cell, bins.first and
+// bins.sorted must hold n_particles, (nx-1)(ny-1)+1 and n_particles entries.
 template <class Space, class T>
 void bin_particles(Space s, ParticleViewT<T> p, GridViewT<T> g, CellBinsView bins) {
-  const index_t nx = g.nx, ny = g.ny, n = p.n, rows = ny - 1, cols = nx - 1;
+  const index_t nx = g.nx, ny = g.ny;
   const T dx = g.dx, x0 = g.x0, y0 = g.y0;
-  const index_t bands = std::min<index_t>(bin_bands, rows);
-  if constexpr (std::is_same_v<Space, Threads>)  // 32 heavy items: parallel when n is large
-    s.min_parallel = n >= s.min_parallel ? 0 : bin_chunks + 1;
-  auto cell_of = [=](index_t q) {
+  index_t* cell = bins.cell;
+  parallel_for(s, p.n, [=](index_t q) {
     const auto c = cell_position(p.x[q], p.y[q], nx, ny, dx, x0, y0);
-    return c.cj * cols + c.ci;
-  };
-  // band of cell row cj, and the first row of band b (rows split as evenly as possible)
-  auto band_of_row = [=](index_t cj) {
-    return static_cast<index_t>(static_cast<long long>(cj) * bands / rows);
-  };
-  auto band_row0 = [=](index_t b) {
-    return static_cast<index_t>((static_cast<long long>(b) * rows + bands - 1) / bands);
-  };
-  auto chunk0 = [=](index_t k) {
-    return static_cast<index_t>(static_cast<long long>(n) * k / bin_chunks);
-  };
-  // (1) counts[k * bands + b]: particles of run k in band b; then offsets in (band, run) order.
-  index_t counts[bin_chunks * bin_bands];
-  index_t* const cnt = counts;
-  parallel_for(s, bin_chunks, [=](index_t k) {
-    index_t* c = cnt + k * bands;
-    for (index_t b = 0; b < bands; ++b) c[b] = 0;
-    for (index_t q = chunk0(k); q < chunk0(k + 1); ++q) ++c[band_of_row(cell_of(q) / cols)];
+    cell[q] = c.cj * (nx - 1) + c.ci;
   });
-  index_t band_first[bin_bands + 1];
-  index_t at = 0;
-  for (index_t b = 0; b < bands; ++b) {
-    band_first[b] = at;
-    for (index_t k = 0; k < bin_chunks; ++k) {
-      const index_t c = counts[k * bands + b];
-      counts[k * bands + b] = at;
-      at += c;
-    }
-  }
-  band_first[bands] = at;
-  // (2) the band-ordered list, ascending particle index within a band.
-  index_t* const list = bins.cell;
-  parallel_for(s, bin_chunks, [=](index_t k) {
-    index_t* cursor = cnt + k * bands;
-    for (index_t q = chunk0(k); q < chunk0(k + 1); ++q)
-      list[cursor[band_of_row(cell_of(q) / cols)]++] = q;
-  });
-  // (3) per band: counting sort of its list by cell (stable: the list is in index order).
-  // A band touches only first[c0 .. c1-1] of its own cells.
-  const index_t* const bf = band_first;
-  index_t* const first = bins.first;
-  index_t* const sorted = bins.sorted;
-  parallel_for(s, bands, [=](index_t b) {
-    const index_t c0 = band_row0(b) * cols, c1 = band_row0(b + 1) * cols;
-    for (index_t c = c0; c < c1; ++c) first[c] = 0;
-    for (index_t k = bf[b]; k < bf[b + 1]; ++k) ++first[cell_of(list[k])];
-    for (index_t c = c0, run = bf[b]; c < c1; ++c) {
-      const index_t m = first[c];
-      first[c] = run;
-      run += m;
-    }
-    // first[c] as the fill cursor leaves it at the start of cell c + 1; shift back after.
-    for (index_t k = bf[b]; k < bf[b + 1]; ++k) {
-      const index_t q = list[k];
-      sorted[first[cell_of(q)]++] = q;
-    }
-    for (index_t c = c1 - 1; c > c0; --c) first[c] = first[c - 1];
-    first[c0] = bf[b];
-  });
-  first[bins.n_cells] = n;
+  std::fill(bins.first, bins.first + bins.n_cells + 1, index_t(0));
+  for (index_t q = 0; q < p.n; ++q) ++bins.first[cell[q] + 1];
+  for (index_t c = 0; c < bins.n_cells; ++c) bins.first[c + 1] += bins.first[c];
+  // Use first[c] as the fill cursor (walking particles in order keeps each cell's list
+  // ascending), which leaves first[c] at the end of cell c; shift back afterwards.
+  for (index_t q = 0; q < p.n; ++q) bins.sorted[bins.first[cell[q]]++] = q;
+  for (index_t c = bins.n_cells; c > 0; --c) bins.first[c] = bins.first[c - 1];
+  bins.first[0] = 0;
 }
 
 // Parameters of the particles -> grid pass.
