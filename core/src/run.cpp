@@ -59,8 +59,7 @@ class RunLoop {
     try {
       if (sim_->step_index() == 0) {
         sim_->settle();
-        snapshot();
-        if (opt_.images && image_due(0)) images();
+        outputs(true, opt_.images && image_due(0));
         checkpoint();
       }
       while (sim_->step_index() < total_steps()) {
@@ -70,8 +69,8 @@ class RunLoop {
         write_events(before);
         const std::int64_t n = sim_->step_index();
         const bool last = n == total_steps();
-        if (last || (sc.output.every > 0 && n % sc.output.every == 0)) snapshot();
-        if (opt_.images && (last || image_due(n))) images();
+        outputs(last || (sc.output.every > 0 && n % sc.output.every == 0),
+                opt_.images && (last || image_due(n)));
         if (last || checkpoint_due(n)) checkpoint();
         progress_.update({n, sim_->time(), sim_->broken_count()});
         if (io::stop_requested() && !last) {  // at the last step: just complete
@@ -141,12 +140,20 @@ class RunLoop {
     }
   }
 
-  void snapshot() {
+  // The snapshot and the pictures due at this step; the stress field (computed on demand,
+  // not kept between steps) is computed once for both.
+  void outputs(bool snap, bool pictures) {
+    if (!snap && !pictures) return;
+    const StressField s = sim_->stress();
+    if (snap) snapshot(s);
+    if (pictures) images(s);
+  }
+
+  void snapshot(const StressField& s) {
     const ParticleStore& p = sim_->particles();
     const auto n = static_cast<std::size_t>(p.size());
     SnapshotFields& f = fields_;
     sim_->displacements(f.ux, f.uy);
-    const StressField& s = sim_->stress();
     f.ratio = sim_->mechanics().strength_ratios();
     io::SnapshotFrame fr;
     fr.step = sim_->step_index();
@@ -162,8 +169,7 @@ class RunLoop {
     snaps_.write(fr);
   }
 
-  void images() {
-    const StressField& s = sim_->stress();
+  void images(const StressField& s) {
     io::write_run_pictures(dir_.images(), sim_->step_index(), sim_->time(), sim_->particles(),
                            sim_->bonds(), sim_->grid(), s.differential.data());
   }
