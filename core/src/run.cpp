@@ -72,6 +72,7 @@ class RunLoop {
         outputs(last || (sc.output.every > 0 && n % sc.output.every == 0),
                 opt_.images && (last || image_due(n)));
         if (last || checkpoint_due(n)) checkpoint();
+        else flush_tables_if_due();
         progress_.update({n, sim_->time(), sim_->broken_count()});
         if (io::stop_requested() && !last) {  // at the last step: just complete
           checkpoint();
@@ -113,6 +114,16 @@ class RunLoop {
     for (auto s : o.images)
       if (s == n) return true;
     return o.image_every > 0 && n % o.image_every == 0;
+  }
+
+  // history.csv and events.csv reach the disk at least every 10 s, so a long run can be
+  // followed (plot_run.py) between checkpoints; resume still drops rows past its checkpoint.
+  void flush_tables_if_due() {
+    const auto now = clock_type::now();
+    if (std::chrono::duration<double>(now - last_flush_).count() < 10.0) return;
+    history_.flush();
+    events_.flush();
+    last_flush_ = now;
   }
 
   bool checkpoint_due(std::int64_t n) const {
@@ -202,6 +213,7 @@ class RunLoop {
   io::ProgressReporter progress_;
   SnapshotFields fields_;
   clock_type::time_point last_checkpoint_;
+  clock_type::time_point last_flush_ = clock_type::now();
   std::int64_t checkpoint_step_;
   bool resumed_;
 };
