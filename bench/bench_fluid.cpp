@@ -3,7 +3,9 @@
 // paper's scenes, 1024, 4096),
 // 1 and 2 threads; unknowns/s and the fraction of the roofline probe's bandwidth.
 //
-// Minimal bytes per unknown (8-byte doubles; scratch assumed cache-resident):
+// Minimal bytes per unknown (8-byte doubles; scratch not counted: the x sweeps keep theirs
+// in cache, the y sweeps stream one eliminated upper diagonal per unknown through it, which
+// the minimal traffic of the problem does not include):
 //   thomas_x / thomas_y (raw thomas_lines, generic arrays): read lower, diag, upper, rhs and
 //       write the solution in place = 40 B.
 //   adi_sweep_x / adi_sweep_y (fused half step, coefficients formed on the fly): read p_in,
