@@ -400,20 +400,51 @@ labels = ["small", "large"]
 )toml";
 
 constexpr std::string_view point_source_pure_shear = R"toml(# point-source-pure-shear: the paper's Appendix C, Fig. III (SPEC.md section 6).
-# The point source while the box deforms in pure shear: left and right walls move out,
-# bottom and top move in, at constant area. Should show: extension fractures at the
+# The point source while the box deforms in pure shear at depth: left and right walls move
+# out, bottom and top move in, at constant area. Should show: extension fractures at the
 # source, linking up with shear fractures towards the edges of the box.
 #
-# strain_rate = 2e-11 1/s = 1.73e-6 per day-step: by the first source failure (~step 90)
-# the tectonic strain is 1.6e-4, after 500 steps 8.6e-4, beyond the weakest springs'
-# breaking strain (0.4 * 1.15e-3 = 4.6e-4): the source decides where the lattice fails
-# first and the far field steers the fractures.
-# Fluid, storage and source as in point-source (beta = 4.5e-9 1/Pa, d = 1.5e-6 m,
-# alpha = 0.128, 2.5 Pa/s to 30 MPa).
+# Why a confinement: the walls only push, so without one the side walls leave the lattice
+# at once, sigma_x = 0, and pure shear is uniaxial vertical compression: the source crack
+# opens against sigma_x = 0 and runs straight on to the top and bottom (measured before:
+# far cracks 14 degrees off vertical). Shear failure needs both principal stresses
+# compressive with a large difference between them. At ~1 km depth the effective
+# (buoyant) overburden is (2500 - 1000) * 9.81 * 1000 = 14.7 MPa, so the rock starts under
+# an isotropic effective stress of 15 MPa (confining_stress: the lattice is shrunk by
+# (2/3) 15e6 / 1e10 = 1e-3 and the walls hold it). Pure shear then keeps the mean stress
+# and raises the differential stress: sigma_x = -15 MPa + 0.75 E eps,
+# sigma_y = -15 MPa - 0.75 E eps (E_2D = E, nu_2D = 1/3).
+# strain_rate = 5.4e-11 1/s = 4.67e-6 per day-step: the differential stress 1.5 E eps rises
+# by 70 kPa per step, to 10 MPa when the source first breaks (step 149, 32 MPa) and
+# 17-19 MPa by steps 300-400 (measured, history.csv).
+# The source (2.5 Pa/s = 216 kPa per step, capped at 40 MPa) overcomes sigma_x + sigma_t
+# only where the pore pressure is high: there the effective stress is tensile across the
+# vertical plane and an extension fracture opens along the shortening axis. Away from the
+# source the pore pressure is low and the rock stays in compression; in this lattice the
+# springs fail only in tension, so shear failure takes the form it has in rock under
+# compression: the horizontal springs, stretched by the Poisson effect, break as short
+# vertical (tensile) cracks that line up en echelon into bands inclined about 30 degrees
+# to the shortening axis (Coulomb's angle; also a line of the triangular lattice), growing
+# from the tips of the extension fracture out to the box edges, where they reflect.
+# Why flush_sides: without it only every other row touches a side wall and the confinement
+# would squeeze the free edge particles out (edge cracks).
+# Breaking "single" (the paper's): the shear bands are avalanches of single breaks.
+#
+# Measured (400 steps, cg 1e-6): first breaks at the source at step 149 (seed 2: 157), the
+# first three within 32 m of it; its first 30 cracks form a vertical extension fracture
+# (point-set axis 88.2 deg, seed 1; 89.0 deg, seed 2). From step ~200 inclined bands grow
+# from its tips; at step 400 the cracks beyond 250 m of the source lie on average 31.1
+# (seed 1: 412 springs, an X of
+# conjugate bands, two of which reflect off the top and bottom) and 32.8 degrees (seed 2:
+# 403 springs, one band through the source with a short conjugate branch) from the vertical
+# seen from the source, and 99-100 % of them are vertical cracks. A few isolated breaks
+# appear at the side walls' corners and edges. By step 500: 35.5 and 35.0 degrees.
+# Without the confinement (the former scene: 2e-11 1/s, no confinement, cap 30 MPa, 500
+# steps): 14-15 degrees, one straight extension fracture from the source to both edges.
 
 [scene]
 name = "point-source-pure-shear"
-description = "Point source under pure-shear strain: extension fractures linking to shear fractures"
+description = "Point source under pure-shear strain at depth: extension fractures linking to shear fractures"
 
 [lattice]
 nx = 100
@@ -448,20 +479,22 @@ kind = "pressure-rate"
 x = 500.0
 y = 500.0
 radius = 0.0
-rate = 2.5
-max = 3e7
+rate = 2.5                    # [Pa/s] 216 kPa per step
+max = 4e7                     # [Pa] the confinement (15 MPa) has to be overcome as well
 
 [loading]
 mode = "pure-shear"
-strain_rate = 2e-11           # [1/s] 1.73e-6 per step
+strain_rate = 5.4e-11         # [1/s] 4.67e-6 per step
+confining_stress = 1.5e7      # [Pa] effective stress at ~1 km depth
+flush_sides = true
 
 [time]
 dt = 86400.0
-steps = 500
+steps = 400                   # first break at step 149; bands reach the edges by ~300
 
 [output]
 every = 25
-images = [150, 300, 500]
+images = [200, 300, 400]
 )toml";
 
 constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the paper's Fig. 9 (SPEC.md section 6).

@@ -416,7 +416,11 @@ const TableSchema<LoadingSection>& loading_schema() {
                   any_finite()),
        real_field(&S::velocity_top, "velocity_top", "m/s", "velocity: outward velocity", any_finite()),
        bool_field(&S::flush_sides, "flush_sides",
-                  "side walls touch every row (rows ending a/2 short get contact radius r + a/2)")}};
+                  "side walls touch every row (rows ending a/2 short get contact radius r + a/2)"),
+       real_field(&S::confining_stress, "confining_stress", "Pa",
+                  "initial isotropic compression: the lattice starts shrunk by (2/3) sigma / E "
+                  "about the box centre, held by the walls",
+                  non_negative())}};
   return t;
 }
 

@@ -109,6 +109,7 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
     for (index_t e = 0; e < b.size(); ++e) b.k[e] *= 0.5 * (ef[b.i[e]] + ef[b.j[e]]);
   }
   if (scene_.loading.flush_sides) flush_side_contacts();
+  if (scene_.loading.confining_stress > 0) apply_confinement();
   build_mechanics();
   if (scene_.fluid.enabled) build_fluid();
 }
@@ -132,6 +133,26 @@ void Simulation::flush_side_contacts() {
     if (short_left > eps) p.radius[first] += short_left;
     const real short_right = e.xmax - (p.x[last] + p.radius[last]);
     if (short_right > eps) p.radius[last] += short_right;
+  }
+}
+
+// An isotropic biaxial strain -eps0 of the central-spring lattice carries the stress
+// -E_2D eps0 / (1 - nu_2D) in both directions (E_2D = E, nu_2D = 1/3): shrinking every
+// position about the box centre by eps0 = (2/3) sigma / E gives the scene's confinement at
+// once, and the walls (placed at the lattice's extent by mechanics_params) then hold it. The
+// first relaxation only settles the edge particles into the walls' penalty overlap. The
+// previous positions move with the current ones, so no solid velocity is seen.
+void Simulation::apply_confinement() {
+  auto& p = lattice_.particles;
+  const auto& L = scene_.lattice;
+  const real eps0 = (2.0 / 3.0) * scene_.loading.confining_stress / L.young_modulus;
+  const Extent e = lattice_extent(p);
+  const real cx = 0.5 * (e.xmin + e.xmax), cy = 0.5 * (e.ymin + e.ymax);
+  for (index_t q = 0; q < p.size(); ++q) {
+    p.x[q] = cx + (1 - eps0) * (p.x[q] - cx);
+    p.y[q] = cy + (1 - eps0) * (p.y[q] - cy);
+    p.x_prev[q] = p.x[q];
+    p.y_prev[q] = p.y[q];
   }
 }
 

@@ -15,45 +15,58 @@ constexpr double kPi = 3.14159265358979;
 
 }  // namespace
 
-// DISABLED: the built-in scene does not show the inclined shear fractures yet. Measured
-// (same parameters, 470 of 500 steps): the fracture starts at the source (first breaks 9-26 m
-// from it), near the source it is an extension fracture along the shortening axis (long
-// axis 98 degrees, anisotropy 0.64), but it runs straight on to the top and bottom edges:
-// the far cracks lie only 14 degrees off the vertical on average (this test asks for
-// 20-70). Enable it once the scene's parameters produce the linked shear fractures.
-TEST(PointSourcePureShearScene, DISABLED_ExtensionFracturesAtSourceLinkToInclinedShearFractures) {
+// The scene starts the rock under a 15 MPa effective confinement (core/src/scene_builtin.cpp
+// says why): measured at step 400, the first 30 cracks make a vertical extension fracture
+// at the source (88.2 / 89.0 deg, seeds 1 / 2) and the cracks beyond 250 m lie 31.1 / 32.8
+// degrees off the vertical seen from the source, 99-100 % of them vertical cracks arrayed
+// en echelon along inclined bands. Without the confinement the far cracks lay 14-15
+// degrees off vertical (one straight extension fracture), which fails here.
+TEST(PointSourcePureShearScene, ExtensionFracturesAtSourceLinkToInclinedShearFractures) {
   const fs::path dir = run_root() / "point-source-pure-shear";
   ASSERT_EQ(run_scene("point-source-pure-shear", dir, "--no-images"), 0)
       << "see " << dir.string() << ".log";
   const std::string json = analyze(dir);
   const Csv ev = read_csv(dir / "events.csv");
-  const auto x = ev.col("x"), y = ev.col("y");
-  ASSERT_GE(x.size(), 30u) << json;
+  const auto x = ev.col("x"), y = ev.col("y"), angle = ev.col("angle_deg");
+  ASSERT_GE(x.size(), 100u) << json;
   // Fracturing starts at the source.
   for (std::size_t e = 0; e < 3; ++e) EXPECT_LT(std::hypot(x[e] - 500, y[e] - 500), 40) << e;
-  // Near the source (r < 150 m) the cracks form an extension fracture along the shortening
-  // (vertical) axis: elongated within 20 degrees of vertical.
-  std::vector<double> nx, ny, fx, fy;
-  for (std::size_t e = 0; e < x.size(); ++e) {
-    const double r = std::hypot(x[e] - 500, y[e] - 500);
-    if (r < 150) nx.push_back(x[e]), ny.push_back(y[e]);
-    if (r > 250) fx.push_back(x[e]), fy.push_back(y[e]);
-  }
-  const hf::PointSetAxis near = hf::point_set_axis(nx, ny);
-  ASSERT_GE(near.n, 10u);
-  EXPECT_LT(std::fabs(near.direction_deg - 90), 20) << near.direction_deg;
-  EXPECT_GT(near.anisotropy, 0.3);
-  // Far from the source the fractures run out towards the box edges (reach >= 0.3 W) along
-  // inclined (shear) directions: the far cracks lie, seen from the source, on average
-  // 20-70 degrees away from the vertical axis, not along it or across it.
-  ASSERT_GE(fx.size(), 10u) << json;
-  double mean_incl = 0;
+  // The fracture the source opens first (its first 30 cracks, all within ~120 m) is an
+  // extension fracture along the shortening (vertical) axis: elongated within 15 degrees of
+  // vertical. Fig. III is a time series: the extension fracture comes first and the shear
+  // fractures later grow from it, some back across the source region; a fixed radius around
+  // the source over the whole run would mix the two (seed 2's band crosses the source, and
+  // the cracks within 150 m then lie 18 degrees off vertical), so the check reads the first
+  // cracks, not a region.
+  const std::vector<double> sx(x.begin(), x.begin() + 30), sy(y.begin(), y.begin() + 30);
+  const hf::PointSetAxis first = hf::point_set_axis(sx, sy);
+  EXPECT_LT(std::fabs(first.direction_deg - 90), 15) << first.direction_deg;
+  EXPECT_GT(first.anisotropy, 0.5);
+  // Far from the source (r > 250 m) the fractures run out towards the box edges (reach
+  // >= 0.3 W) along inclined (shear) directions: seen from the source, the far cracks lie
+  // on average 20-50 degrees away from the vertical axis (Coulomb shear at ~30 degrees to
+  // the shortening axis), not along it (a straight extension fracture: 14-15) and not
+  // spread in every direction (isotropic branching: 45 on average, and then no vertical
+  // extension fracture first).
+  std::vector<double> fx, fy, fangle;
+  for (std::size_t e = 0; e < x.size(); ++e)
+    if (std::hypot(x[e] - 500, y[e] - 500) > 250)
+      fx.push_back(x[e]), fy.push_back(y[e]), fangle.push_back(angle[e]);
+  ASSERT_GE(fx.size(), 50u) << json;
+  double mean_incl = 0, vertical = 0;
   for (std::size_t k = 0; k < fx.size(); ++k) {
     const double a = std::atan2(std::fabs(fx[k] - 500), std::fabs(fy[k] - 500)) * 180 / kPi;
     mean_incl += a / fx.size();
+    // A broken horizontal spring (angle 0 or 180) is a vertical crack.
+    const double s = std::fmod(std::fabs(fangle[k]), 180.0);
+    if (std::min(s, 180 - s) < 15) vertical += 1.0 / fx.size();
   }
   EXPECT_GT(mean_incl, 20) << mean_incl;
-  EXPECT_LT(mean_incl, 70) << mean_incl;
+  EXPECT_LT(mean_incl, 50) << mean_incl;
+  // Shear failure in a lattice whose springs break only in tension: the far bands are
+  // arrays of vertical tensile cracks (opening against the least compressive stress), the
+  // en echelon form of a shear fracture, not cracks that follow the band's own direction.
+  EXPECT_GT(vertical, 0.8) << vertical;
   EXPECT_GT(std::max(json_number(json, "x"), json_number(json, "y")), 300) << json;
   // The network is connected to the source: one cluster holds a sizeable share.
   EXPECT_GT(json_number(json, "largest_cluster"), 10) << json;

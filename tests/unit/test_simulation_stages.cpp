@@ -86,4 +86,36 @@ TEST(SimulationStages, FlushSidesMakesEveryRowTouchTheSideWalls) {
   }
 }
 
+// loading.confining_stress: the lattice starts shrunk by eps0 = (2/3) sigma / E about the
+// box centre and the walls hold it there; after the first relaxation the interior carries
+// sigma_xx = sigma_yy = -sigma (isotropic, no shear) and the walls do not move.
+TEST(SimulationStages, ConfiningStressStartsTheLatticeUnderIsotropicCompression) {
+  const real sigma = 1.5e7;
+  Simulation sim(small("[loading]\nflush_sides = true\n"
+                       "confining_stress = 1.5e7\n"));
+  const Walls w0 = sim.mechanics().walls();
+  // Shrunk: the extent is (1 - eps0) of the unconfined one (minus the radii).
+  Simulation free(small("[loading]\nflush_sides = true\n"));
+  const Walls wf = free.mechanics().walls();
+  const real eps0 = (2.0 / 3.0) * sigma / 1e10;
+  EXPECT_NEAR((w0.right - w0.left) - 10.0, (1 - eps0) * ((wf.right - wf.left) - 10.0), 1e-9);
+  sim.step();
+  const Walls w1 = sim.mechanics().walls();
+  EXPECT_EQ(w1.left, w0.left);
+  EXPECT_EQ(w1.top, w0.top);
+  const StressField st = sim.stress();
+  const auto& p = sim.particles();
+  real sxx = 0, syy = 0, sxy = 0;
+  int n = 0;
+  for (index_t q = 0; q < p.size(); ++q)
+    if (std::abs(p.x[q] - 100) < 60 && std::abs(p.y[q] - 100) < 60) {
+      sxx += st.sxx[q], syy += st.syy[q], sxy += st.sxy[q];
+      ++n;
+    }
+  ASSERT_GT(n, 50);
+  EXPECT_NEAR(sxx / n, -sigma, 0.02 * sigma);
+  EXPECT_NEAR(syy / n, -sigma, 0.02 * sigma);
+  EXPECT_NEAR(sxy / n, 0.0, 0.01 * sigma);
+}
+
 }  // namespace

@@ -149,6 +149,11 @@ struct LoadingSection {
   // short of the lattice's x extent; without this only every other row touches a side wall
   // and the free edge particles in between are squeezed out (edge cracks under compression).
   bool flush_sides = false;
+  // The rock starts under this isotropic compression (confinement at depth) [Pa, >= 0]: the
+  // lattice is shrunk uniformly about the box centre by eps0 = (1 - nu_2D) sigma / E_2D =
+  // (2/3) sigma / E and the walls start at its shrunk extent, so they hold it there. The
+  // loading then adds to it (pure shear: a growing differential stress at that mean stress).
+  real confining_stress = 0;
   bool operator==(const LoadingSection&) const = default;
 };
 
