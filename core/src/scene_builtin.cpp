@@ -427,20 +427,25 @@ constexpr std::string_view point_source_pure_shear = R"toml(# point-source-pure-
 # to the shortening axis (Coulomb's angle; also a line of the triangular lattice), growing
 # from the tips of the extension fracture out to the box edges, where they reflect.
 # Why flush_sides: without it only every other row touches a side wall and the confinement
-# would squeeze the free edge particles out (edge cracks).
+# would squeeze the free edge particles out (edge cracks; seen in gravity-compression).
 # Breaking "single" (the paper's): the shear bands are avalanches of single breaks.
 #
 # Measured (400 steps, cg 1e-6): first breaks at the source at step 149 (seed 2: 157), the
 # first three within 32 m of it; its first 30 cracks form a vertical extension fracture
 # (point-set axis 88.2 deg, seed 1; 89.0 deg, seed 2). From step ~200 inclined bands grow
 # from its tips; at step 400 the cracks beyond 250 m of the source lie on average 31.1
-# (seed 1: 412 springs, an X of
-# conjugate bands, two of which reflect off the top and bottom) and 32.8 degrees (seed 2:
-# 403 springs, one band through the source with a short conjugate branch) from the vertical
-# seen from the source, and 99-100 % of them are vertical cracks. A few isolated breaks
-# appear at the side walls' corners and edges. By step 500: 35.5 and 35.0 degrees.
+# (seed 1: 412 springs, an X of conjugate bands, two of which reflect off the top and
+# bottom) and 32.8 degrees (seed 2: 403 springs, one band through the source with a short
+# conjugate branch) from the vertical seen from the source, 99-100 % of them vertical
+# cracks and 94-95 % linked to the source's crack through gaps under 2a (the bands are
+# arrays of separate short cracks: the largest connected one has 21 and 10 springs). A few
+# isolated breaks appear at the side walls' corners and edges. By step 500: 35.5 and 35.0
+# degrees. Seed 3 is the weak case: one band through the source (far cracks 32.4 degrees,
+# 98 % linked), but the source's own first cracks already follow it (axis 68 deg, 22 off
+# vertical); a faster source (4 Pa/s, first break at step 118) does not change that.
 # Without the confinement (the former scene: 2e-11 1/s, no confinement, cap 30 MPa, 500
 # steps): 14-15 degrees, one straight extension fracture from the source to both edges.
+# Not tried: breaking "batch", no flush_sides, other box aspects.
 
 [scene]
 name = "point-source-pure-shear"

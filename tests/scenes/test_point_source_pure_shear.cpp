@@ -19,8 +19,9 @@ constexpr double kPi = 3.14159265358979;
 // says why): measured at step 400, the first 30 cracks make a vertical extension fracture
 // at the source (88.2 / 89.0 deg, seeds 1 / 2) and the cracks beyond 250 m lie 31.1 / 32.8
 // degrees off the vertical seen from the source, 99-100 % of them vertical cracks arrayed
-// en echelon along inclined bands. Without the confinement the far cracks lay 14-15
-// degrees off vertical (one straight extension fracture), which fails here.
+// en echelon along inclined bands, 94-95 % of them linked to the source's crack. Without
+// the confinement the far cracks lay 14-15 degrees off vertical (one straight extension
+// fracture), which fails here.
 TEST(PointSourcePureShearScene, ExtensionFracturesAtSourceLinkToInclinedShearFractures) {
   const fs::path dir = run_root() / "point-source-pure-shear";
   ASSERT_EQ(run_scene("point-source-pure-shear", dir, "--no-images"), 0)
@@ -68,6 +69,26 @@ TEST(PointSourcePureShearScene, ExtensionFracturesAtSourceLinkToInclinedShearFra
   // en echelon form of a shear fracture, not cracks that follow the band's own direction.
   EXPECT_GT(vertical, 0.8) << vertical;
   EXPECT_GT(std::max(json_number(json, "x"), json_number(json, "y")), 300) << json;
-  // The network is connected to the source: one cluster holds a sizeable share.
-  EXPECT_GT(json_number(json, "largest_cluster"), 10) << json;
+  // The far fractures are linked to the source: joining cracks closer than 2a = 20 m (the
+  // step between neighbouring cracks of an en echelon band), the group of the first crack
+  // holds at least 80 % of the far cracks (measured 94-95 %, seeds 1 and 2). Clusters of
+  // broken springs (analyze's largest_cluster) do not measure this here: the bands are
+  // arrays of separate short cracks, not one connected crack (seed 2's largest is 10
+  // springs), as shear fractures made of tensile cracks are in rock.
+  std::vector<std::size_t> parent(x.size());
+  for (std::size_t e = 0; e < x.size(); ++e) parent[e] = e;
+  auto root = [&](std::size_t e) {
+    while (parent[e] != e) e = parent[e] = parent[parent[e]];
+    return e;
+  };
+  for (std::size_t e = 0; e < x.size(); ++e)
+    for (std::size_t f = e + 1; f < x.size(); ++f)
+      if (std::hypot(x[e] - x[f], y[e] - y[f]) < 20) parent[root(e)] = root(f);
+  double linked = 0, far_count = 0;
+  for (std::size_t e = 0; e < x.size(); ++e)
+    if (std::hypot(x[e] - 500, y[e] - 500) > 250) {
+      far_count += 1;
+      linked += root(e) == root(0);
+    }
+  EXPECT_GT(linked / far_count, 0.8) << linked << " of " << far_count;
 }
