@@ -415,8 +415,8 @@ constexpr std::string_view point_source_pure_shear = R"toml(# point-source-pure-
 # and raises the differential stress: sigma_x = -15 MPa + 0.75 E eps,
 # sigma_y = -15 MPa - 0.75 E eps (E_2D = E, nu_2D = 1/3).
 # strain_rate = 5.4e-11 1/s = 4.67e-6 per day-step: the differential stress 1.5 E eps rises
-# by 70 kPa per step, to 10 MPa when the source first breaks (step 149, 32 MPa) and
-# 17-19 MPa by steps 300-400 (measured, history.csv).
+# by 70 kPa per step, to 10.4 MPa when the source first breaks (step 151, 33 MPa) and
+# 18-19 MPa by steps 300-400 (measured, history.csv).
 # The source (2.5 Pa/s = 216 kPa per step, capped at 40 MPa) overcomes sigma_x + sigma_t
 # only where the pore pressure is high: there the effective stress is tensile across the
 # vertical plane and an extension fracture opens along the shortening axis. Away from the
@@ -430,19 +430,21 @@ constexpr std::string_view point_source_pure_shear = R"toml(# point-source-pure-
 # would squeeze the free edge particles out (edge cracks; seen in gravity-compression).
 # Breaking "single" (the paper's): the shear bands are avalanches of single breaks.
 #
-# Measured (400 steps, cg 1e-6): first breaks at the source at step 149 (seed 2: 157), the
+# Measured (400 steps, cg 1e-6): first breaks at the source at step 151 (seed 2: 160), the
 # first three within 32 m of it; its first 30 cracks form a vertical extension fracture
 # (point-set axis 88.2 deg, seed 1; 89.0 deg, seed 2). From step ~200 inclined bands grow
-# from its tips; at step 400 the cracks beyond 250 m of the source lie on average 31.1
-# (seed 1: 412 springs, an X of conjugate bands, two of which reflect off the top and
-# bottom) and 32.8 degrees (seed 2: 403 springs, one band through the source with a short
-# conjugate branch) from the vertical seen from the source, 99-100 % of them vertical
-# cracks and 94-95 % linked to the source's crack through gaps under 2a (the bands are
-# arrays of separate short cracks: the largest connected one has 21 and 10 springs). A few
-# isolated breaks appear at the side walls' corners and edges. By step 500: 35.5 and 35.0
-# degrees. Seed 3 is the weak case: one band through the source (far cracks 32.4 degrees,
-# 98 % linked), but the source's own first cracks already follow it (axis 68 deg, 22 off
-# vertical); a faster source (4 Pa/s, first break at step 118) does not change that.
+# from its tips; at step 400 the cracks beyond 250 m of the source lie on average 30.7
+# (seed 1: 452 springs, an X of conjugate bands crossing at the source, two of which
+# reflect off the bottom and top) and 32.8 degrees (seed 2: 402 springs, one band through
+# the source with a short conjugate branch) from the vertical seen from the source,
+# 100 / 99 % of them vertical cracks and 91 / 95 % linked to the source's crack through
+# gaps under 2a (the bands are arrays of separate short cracks: the largest connected one
+# has 27 and 10 springs). A few isolated breaks appear at the side walls' corners and
+# edges. Seed 3 (measured before the walls started in by their penalty overlap, at 3 %
+# less confinement; seeds 1 and 2 were then alike) is the weak case: one band through the
+# source (far cracks 32.4 degrees, 98 % linked), but the source's own first cracks already
+# follow it (axis 68 deg, 22 off vertical); a faster source (4 Pa/s, first break at step
+# 118) does not change that.
 # Without the confinement (the former scene: 2e-11 1/s, no confinement, cap 30 MPa, 500
 # steps): 14-15 degrees, one straight extension fracture from the source to both edges.
 # Not tried: breaking "batch", no flush_sides, other box aspects.
@@ -495,7 +497,7 @@ flush_sides = true
 
 [time]
 dt = 86400.0
-steps = 400                   # first break at step 149; bands reach the edges by ~300
+steps = 400                   # first break at step 151; bands reach the edges by ~300
 
 [output]
 every = 25

@@ -156,6 +156,24 @@ void Simulation::apply_confinement() {
   }
 }
 
+// The walls are penalty springs: to carry sigma each edge particle must overlap its wall by
+// f / k_w, f = sigma times the particle's share of the wall (a along the bottom and top
+// rows, the row spacing sqrt(3)/2 a at the sides, twice that when only every other row
+// touches). A wall at the shrunk extent would let the lattice expand by that much, 3/nx of
+// eps0 (3 % of the confinement at nx = 100): the walls start that much further in.
+void Simulation::confine_walls() {
+  const auto& L = scene_.lattice;
+  const real sigma = scene_.loading.confining_stress, a = lattice_spacing(L);
+  const real k_w = mechanics_->wall_stiffness();
+  const real side_share = (scene_.loading.flush_sides ? 0.5 : 1.0) * std::sqrt(3.0) * a;
+  for (int side = 0; side < 4; ++side) {
+    WallSpec w = mechanics_->wall(static_cast<WallSide>(side));
+    const real overlap = sigma * (side < 2 ? side_share : a) * L.thickness / k_w;
+    w.position += (side == 0 || side == 2) ? overlap : -overlap;
+    mechanics_->set_wall(static_cast<WallSide>(side), w);
+  }
+}
+
 void Simulation::build_mechanics() {
   const auto& L = scene_.lattice;
   mechanics_ = std::make_unique<Mechanics>(lattice_.particles, lattice_.bonds,
@@ -189,6 +207,7 @@ void Simulation::build_mechanics() {
   } else {
     for (auto& s : lattice_.bonds.strength) s = std::numeric_limits<float>::infinity();
   }
+  if (scene_.loading.confining_stress > 0) confine_walls();
   const real rate = scene_.loading.strain_rate;
   switch (scene_.loading.mode) {
     case LoadingMode::extension: mechanics_->set_extension(rate); break;

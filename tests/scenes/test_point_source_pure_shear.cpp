@@ -17,9 +17,9 @@ constexpr double kPi = 3.14159265358979;
 
 // The scene starts the rock under a 15 MPa effective confinement (core/src/scene_builtin.cpp
 // says why): measured at step 400, the first 30 cracks make a vertical extension fracture
-// at the source (88.2 / 89.0 deg, seeds 1 / 2) and the cracks beyond 250 m lie 31.1 / 32.8
+// at the source (88.2 / 89.0 deg, seeds 1 / 2) and the cracks beyond 250 m lie 30.7 / 32.8
 // degrees off the vertical seen from the source, 99-100 % of them vertical cracks arrayed
-// en echelon along inclined bands, 94-95 % of them linked to the source's crack. Without
+// en echelon along inclined bands, 91 / 95 % of them linked to the source's crack. Without
 // the confinement the far cracks lay 14-15 degrees off vertical (one straight extension
 // fracture), which fails here.
 TEST(PointSourcePureShearScene, ExtensionFracturesAtSourceLinkToInclinedShearFractures) {
@@ -71,7 +71,7 @@ TEST(PointSourcePureShearScene, ExtensionFracturesAtSourceLinkToInclinedShearFra
   EXPECT_GT(std::max(json_number(json, "x"), json_number(json, "y")), 300) << json;
   // The far fractures are linked to the source: joining cracks closer than 2a = 20 m (the
   // step between neighbouring cracks of an en echelon band), the group of the first crack
-  // holds at least 80 % of the far cracks (measured 94-95 %, seeds 1 and 2). Clusters of
+  // holds at least 80 % of the far cracks (measured 91 and 95 %, seeds 1 and 2). Clusters of
   // broken springs (analyze's largest_cluster) do not measure this here: the bands are
   // arrays of separate short cracks, not one connected crack (seed 2's largest is 10
   // springs), as shear fractures made of tensile cracks are in rock.

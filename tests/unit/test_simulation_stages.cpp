@@ -87,18 +87,24 @@ TEST(SimulationStages, FlushSidesMakesEveryRowTouchTheSideWalls) {
 }
 
 // loading.confining_stress: the lattice starts shrunk by eps0 = (2/3) sigma / E about the
-// box centre and the walls hold it there; after the first relaxation the interior carries
-// sigma_xx = sigma_yy = -sigma (isotropic, no shear) and the walls do not move.
+// box centre and the walls, started further in by their penalty overlap, hold it there:
+// after the first relaxation the interior carries sigma_xx = sigma_yy = -sigma (isotropic,
+// no shear) and the walls do not move. (Walls at the shrunk extent would let this 20-wide
+// lattice expand and lose 3/nx = 15 % of the stress: measured -12.7 MPa.)
 TEST(SimulationStages, ConfiningStressStartsTheLatticeUnderIsotropicCompression) {
   const real sigma = 1.5e7;
   Simulation sim(small("[loading]\nflush_sides = true\n"
                        "confining_stress = 1.5e7\n"));
   const Walls w0 = sim.mechanics().walls();
-  // Shrunk: the extent is (1 - eps0) of the unconfined one (minus the radii).
+  // Shrunk: every particle is (1 - eps0) as far from the centre as without confinement.
   Simulation free(small("[loading]\nflush_sides = true\n"));
-  const Walls wf = free.mechanics().walls();
   const real eps0 = (2.0 / 3.0) * sigma / 1e10;
-  EXPECT_NEAR((w0.right - w0.left) - 10.0, (1 - eps0) * ((wf.right - wf.left) - 10.0), 1e-9);
+  const Walls wf = free.mechanics().walls();  // at the unconfined extent: its centre
+  const real cx = 0.5 * (wf.left + wf.right), cy = 0.5 * (wf.bottom + wf.top);
+  for (index_t q = 0; q < free.particles().size(); ++q) {
+    EXPECT_NEAR(sim.particles().x[q] - cx, (1 - eps0) * (free.particles().x[q] - cx), 1e-9);
+    EXPECT_NEAR(sim.particles().y[q] - cy, (1 - eps0) * (free.particles().y[q] - cy), 1e-9);
+  }
   sim.step();
   const Walls w1 = sim.mechanics().walls();
   EXPECT_EQ(w1.left, w0.left);

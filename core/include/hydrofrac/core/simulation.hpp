@@ -124,6 +124,7 @@ class Simulation {
   void build_mechanics();
   void flush_side_contacts();        // loading.flush_sides: every row touches the side walls
   void apply_confinement();          // loading.confining_stress: the lattice starts shrunk
+  void confine_walls();              // ... and the walls start in by their penalty overlap
   std::string jacking_note() const;  // why servo walls fail under a strong source
   void build_fluid();
   void extrapolate_coefficients();

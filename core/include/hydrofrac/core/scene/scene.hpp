@@ -151,8 +151,9 @@ struct LoadingSection {
   bool flush_sides = false;
   // The rock starts under this isotropic compression (confinement at depth) [Pa, >= 0]: the
   // lattice is shrunk uniformly about the box centre by eps0 = (1 - nu_2D) sigma / E_2D =
-  // (2/3) sigma / E and the walls start at its shrunk extent, so they hold it there. The
-  // loading then adds to it (pure shear: a growing differential stress at that mean stress).
+  // (2/3) sigma / E and the walls start at its shrunk extent (less the overlap that carries
+  // sigma), so they hold it there. The loading then adds to it (pure shear: a growing
+  // differential stress at that mean stress).
   real confining_stress = 0;
   bool operator==(const LoadingSection&) const = default;
 };
