@@ -109,6 +109,7 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
     for (index_t e = 0; e < b.size(); ++e) b.k[e] *= 0.5 * (ef[b.i[e]] + ef[b.j[e]]);
   }
   if (scene_.loading.flush_sides) flush_side_contacts();
+  if (scene_.loading.confining_stress > 0) apply_confinement();
   build_mechanics();
   if (scene_.fluid.enabled) build_fluid();
 }
@@ -132,6 +133,44 @@ void Simulation::flush_side_contacts() {
     if (short_left > eps) p.radius[first] += short_left;
     const real short_right = e.xmax - (p.x[last] + p.radius[last]);
     if (short_right > eps) p.radius[last] += short_right;
+  }
+}
+
+// An isotropic biaxial strain -eps0 of the central-spring lattice carries the stress
+// -E_2D eps0 / (1 - nu_2D) in both directions (E_2D = E, nu_2D = 1/3): shrinking every
+// position about the box centre by eps0 = (2/3) sigma / E gives the scene's confinement at
+// once, and the walls (placed at the lattice's extent by mechanics_params) then hold it. The
+// first relaxation only settles the edge particles into the walls' penalty overlap. The
+// previous positions move with the current ones, so no solid velocity is seen.
+void Simulation::apply_confinement() {
+  auto& p = lattice_.particles;
+  const auto& L = scene_.lattice;
+  const real eps0 = (2.0 / 3.0) * scene_.loading.confining_stress / L.young_modulus;
+  const Extent e = lattice_extent(p);
+  const real cx = 0.5 * (e.xmin + e.xmax), cy = 0.5 * (e.ymin + e.ymax);
+  for (index_t q = 0; q < p.size(); ++q) {
+    p.x[q] = cx + (1 - eps0) * (p.x[q] - cx);
+    p.y[q] = cy + (1 - eps0) * (p.y[q] - cy);
+    p.x_prev[q] = p.x[q];
+    p.y_prev[q] = p.y[q];
+  }
+}
+
+// The walls are penalty springs: to carry sigma each edge particle must overlap its wall by
+// f / k_w, f = sigma times the particle's share of the wall (a along the bottom and top
+// rows, the row spacing sqrt(3)/2 a at the sides, twice that when only every other row
+// touches). A wall at the shrunk extent would let the lattice expand by that much, 3/nx of
+// eps0 (3 % of the confinement at nx = 100): the walls start that much further in.
+void Simulation::confine_walls() {
+  const auto& L = scene_.lattice;
+  const real sigma = scene_.loading.confining_stress, a = lattice_spacing(L);
+  const real k_w = mechanics_->wall_stiffness();
+  const real side_share = (scene_.loading.flush_sides ? 0.5 : 1.0) * std::sqrt(3.0) * a;
+  for (int side = 0; side < 4; ++side) {
+    WallSpec w = mechanics_->wall(static_cast<WallSide>(side));
+    const real overlap = sigma * (side < 2 ? side_share : a) * L.thickness / k_w;
+    w.position += (side == 0 || side == 2) ? overlap : -overlap;
+    mechanics_->set_wall(static_cast<WallSide>(side), w);
   }
 }
 
@@ -168,6 +207,7 @@ void Simulation::build_mechanics() {
   } else {
     for (auto& s : lattice_.bonds.strength) s = std::numeric_limits<float>::infinity();
   }
+  if (scene_.loading.confining_stress > 0) confine_walls();
   const real rate = scene_.loading.strain_rate;
   switch (scene_.loading.mode) {
     case LoadingMode::extension: mechanics_->set_extension(rate); break;
