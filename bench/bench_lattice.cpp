@@ -13,6 +13,11 @@
 //     pass 1, 3 bonds x (i 4 + j 4 + rest 8 + k 8 + broken 1 + scale written 8) = 99 B;
 //     pass 2, first 4 + 6 x bond 4 + 3 bonds x (i 4 + j 4 + scale 8) + x, y, radius, fext 40
 //     + fx, fy written 16 = 132 B                                                -> 231 B.
+//   stencil_forces_max_dot (perfect lattice, one pass, max |F| reduced), per particle:
+//     x, y, fext_x, fext_y, radius read (40 B), fx, fy written (16 B), flags 1 B,
+//     3 bonds x (rest 8 + k 8 + broken 1) = 51 B (no indices: neighbours and bonds are fixed
+//     offsets)                                                                   -> 108 B;
+//     with a direction d (F . d, as cg runs it) + dx, dy 16 B                    -> 124 B.
 //   sor sweep (all colours), per particle: lattice_forces' 159 B + flags 1 + x, y written 16
 //                                                                                 -> 176 B;
 //     sor colour sweep: the same 176 B per member of the colour (its neighbours' positions
@@ -22,6 +27,7 @@
 //     preconditioner (fx, fy, old z, flags, x, y, radius 57 B + first 4 + 6 x bond 4 +
 //     3 bonds x (i 4 + j 4 + k 8 + broken 1) + new z written 16 = 152 B) + direction update
 //     (z 16 + d read and written 32 + fx, fy 16 + flags 1 = 65 B)             -> 809 B.
+//   cg iteration on the stencil path: the two force evaluations at 124 B each    -> 561 B.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -33,6 +39,7 @@
 #include "hydrofrac/core/mechanics.hpp"
 #include "hydrofrac/exec/exec.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/lattice_stencil.hpp"
 #include "hydrofrac/kernels/relax.hpp"
 #include "hydrofrac/kernels/relax_kernels.hpp"
 #include "roofline.hpp"
@@ -102,6 +109,25 @@ void BM_bond_forces_two_pass(benchmark::State& state) {
 }
 BENCHMARK(BM_bond_forces_two_pass)->Apply(lattice_sizes);
 
+// The same net force in stencil form (perfect lattice: one pass, no bond scratch, same bits),
+// with max |F| over free particles reduced.
+void BM_stencil_forces(benchmark::State& state) {
+  const auto nx = static_cast<index_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  hfbench::ThreadScope scope(threads);
+  BenchR1& r = perturbed(nx);
+  const auto p = r.lattice.particles.view();
+  const auto b = r.lattice.bonds.view();
+  const auto inc = r.lattice.bonds.incidence();
+  if (inc.lattice.nx == 0) state.SkipWithError("not a perfect lattice");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(stencil_forces_max_dot(Threads{}, p, b, inc, Walls{}, BodyForce{},
+                                                    static_cast<const real*>(nullptr),
+                                                    static_cast<const real*>(nullptr)));
+  hfbench::report_bandwidth(state, p.n, 108.0, probe_size(p.n), threads);
+}
+BENCHMARK(BM_stencil_forces)->Apply(lattice_sizes);
+
 // The cached lattice at state.range(0) with its sor colouring, on state.range(1) threads.
 struct SorBench {
   int threads;
@@ -153,9 +179,10 @@ void BM_sor_colour_sweep(benchmark::State& state) {
 BENCHMARK(BM_sor_colour_sweep)->Apply(lattice_sizes);
 
 // The kernel sequence of one CG iteration as relax_cg runs it: two line moves, each followed
-// by a two-pass force evaluation that also reduces max |F| and F . d, the preconditioner
-// (with both Polak-Ribiere dots) and the direction update (with F . d).
-void BM_cg_iteration(benchmark::State& state) {
+// by a force evaluation that also reduces max |F| and F . d (two-pass CSR form, or with
+// `stencil` the stencil pass relax_cg takes on a perfect lattice), the preconditioner (with
+// both Polak-Ribiere dots) and the direction update (with F . d).
+void cg_iteration_bench(benchmark::State& state, bool stencil) {
   const auto nx = static_cast<index_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   hfbench::ThreadScope scope(threads);
@@ -173,9 +200,14 @@ void BM_cg_iteration(benchmark::State& state) {
     real acc = 0;
     for (int k = 0; k < 2; ++k) {
       move_along(sp, p, dx.data(), dy.data(), 1e-9 * sign);
-      bond_forces(sp, p, b, scale.data());
-      const MaxDot<real> m = gather_bond_forces_max_dot(sp, p, b, inc, scale.data(), Walls{},
-                                                        BodyForce{}, dx.data(), dy.data());
+      MaxDot<real> m;
+      if (stencil) {
+        m = stencil_forces_max_dot(sp, p, b, inc, Walls{}, BodyForce{}, dx.data(), dy.data());
+      } else {
+        bond_forces(sp, p, b, scale.data());
+        m = gather_bond_forces_max_dot(sp, p, b, inc, scale.data(), Walls{}, BodyForce{},
+                                       dx.data(), dy.data());
+      }
       acc += m.max + m.dot;
     }
     const PreconditionDots<real> pd = precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data());
@@ -184,8 +216,11 @@ void BM_cg_iteration(benchmark::State& state) {
     sign = -sign;
     benchmark::DoNotOptimize(acc);
   }
-  hfbench::report_bandwidth(state, p.n, 809.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, stencil ? 561.0 : 809.0, probe_size(p.n), threads);
 }
+void BM_cg_iteration(benchmark::State& state) { cg_iteration_bench(state, false); }
+void BM_cg_iteration_stencil(benchmark::State& state) { cg_iteration_bench(state, true); }
+BENCHMARK(BM_cg_iteration_stencil)->Apply(lattice_sizes);
 BENCHMARK(BM_cg_iteration)->Apply(lattice_sizes);
 
 // BENCH-R1 time to solution: relax from the reference state to max|F|/(k a) < 1e-8.

@@ -112,8 +112,12 @@ def targets(results):
 
     bw_target("spring forces >= 10^6 particles: >= 50 % of probe",
               r"^BM_(lattice_forces|bond_forces_two_pass)/nx:(1000|3162)/", 0.5)
+    bw_target("spring forces, stencil (perfect lattice) >= 10^6 particles: >= 50 % of probe",
+              r"^BM_stencil_forces/nx:(1000|3162)/", 0.5)
     bw_target("relaxation sweep (cg iteration) >= 10^6 particles: >= 50 % of probe",
               r"^BM_cg_iteration/nx:(1000|3162)/", 0.5)
+    bw_target("relaxation sweep (cg iteration, stencil) >= 10^6 particles: >= 50 % of probe",
+              r"^BM_cg_iteration_stencil/nx:(1000|3162)/", 0.5)
     bw_target("relaxation sweep (sor, all colours) >= 10^6 particles: >= 50 % of probe",
               r"^BM_sor_sweep/nx:(1000|3162)/", 0.5)
     for axis in ("x", "y"):

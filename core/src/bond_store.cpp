@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "hydrofrac/kernels/lattice_stencil.hpp"
+
 namespace hf {
 
 index_t BondStore::add(index_t a, index_t b, real rest_length, real stiffness, real strength_) {
@@ -34,6 +36,7 @@ void BondStore::build_incidence(index_t n_particles) {
     inc_bond[fill[static_cast<std::size_t>(i[e])]++] = e;
     inc_bond[fill[static_cast<std::size_t>(j[e])]++] = e;
   }
+  lattice = find_lattice_stencil(i.data(), j.data(), size(), n_particles);
 }
 
 BondView BondStore::view() {
@@ -42,7 +45,7 @@ BondView BondStore::view() {
 
 IncidenceView BondStore::incidence() const {
   return {inc_first.data(), inc_bond.data(),
-          inc_first.empty() ? 0 : static_cast<index_t>(inc_first.size() - 1)};
+          inc_first.empty() ? 0 : static_cast<index_t>(inc_first.size() - 1), lattice};
 }
 
 }  // namespace hf

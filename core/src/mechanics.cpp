@@ -8,6 +8,7 @@
 
 #include "hydrofrac/exec/exec.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/lattice_stencil.hpp"
 #include "hydrofrac/kernels/relax.hpp"
 
 namespace hf {
@@ -64,6 +65,9 @@ Mechanics::Mechanics(ParticleStore& particles, BondStore& bonds, const Mechanics
   const index_t n = particles.size();
   if (bonds.incidence().n != n)
     throw std::invalid_argument("Mechanics: call bonds.build_incidence(n_particles) first");
+  const LatticeStencil st = bonds.incidence().lattice;
+  if (st.nx > 0 && !stencil_matches(st, bonds.i.data(), bonds.j.data(), bonds.size(), n))
+    throw std::invalid_argument("Mechanics: bonds changed since bonds.build_incidence()");
   real kmax = 0, rest_sum = 0;
   for (index_t e = 0; e < bonds.size(); ++e) {
     if (!(bonds.k[e] > 0) || !finite(bonds.k[e]))

@@ -15,7 +15,8 @@ class BondStore {
   index_t add(index_t a, index_t b, real rest_length, real stiffness, real strength);
 
   // Builds the per-particle incidence lists (CSR) for n_particles; bonds of each particle
-  // are listed in increasing bond index. Call after the last add().
+  // are listed in increasing bond index. Call after the last add(). Also recognises a
+  // perfect lattice (build_lattice's bonds, in its order): incidence().lattice describes it.
   void build_incidence(index_t n_particles);
 
   BondView view();
@@ -27,6 +28,7 @@ class BondStore {
   std::vector<std::uint8_t> broken;
 
   std::vector<index_t> inc_first, inc_bond;
+  LatticeStencil lattice;  // nx = 0: the bonds are not a perfect lattice
 };
 
 }  // namespace hf

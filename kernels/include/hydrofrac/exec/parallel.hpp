@@ -62,22 +62,20 @@ void parallel_for(Space s, Extent2 e, F f) {
 // Block size of the deterministic reduction.
 inline constexpr index_t reduce_block = 2048;
 
-// Deterministic reduction: returns init joined, in order, with the partial results of the
-// fixed blocks [b*B, (b+1)*B), each folded left from its first element f(lo). The blocks
-// depend only on n, so the bits are the same on every space and thread count.
-template <class Space, class T, class F, class Join = std::plus<>>
-T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
-  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+// Deterministic reduction over the fixed blocks [b*B, min(n, (b+1)*B)), B = reduce_block:
+// returns init joined, in block order, with fb(lo, hi), each block's partial result. The
+// blocks depend only on n, so the bits are the same on every space and thread count. For
+// kernels that work on a block as a whole (a vectorised pass, then the fold).
+template <class Space, class T, class FB, class Join = std::plus<>>
+T parallel_reduce_blocks(Space s, index_t n, FB fb, T init, Join join = {}) {
+  static_assert(is_kernel_safe_v<FB>, "kernel functors must be trivially copyable");
   static_assert(is_kernel_safe_v<Join>, "join functors must be trivially copyable");
   static_assert(std::is_trivially_copyable_v<T>, "reduction values must be trivially copyable");
   if (n <= 0) return init;
   const index_t nblocks = (n + reduce_block - 1) / reduce_block;
   auto block_value = [=](index_t b) {
     const index_t lo = b * reduce_block;
-    const index_t hi = std::min<index_t>(n, lo + reduce_block);
-    T acc = f(lo);
-    for (index_t i = lo + 1; i < hi; ++i) acc = join(acc, f(i));
-    return acc;
+    return fb(lo, std::min<index_t>(n, lo + reduce_block));
   };
   if (nblocks == 1) return join(init, block_value(0));
   std::vector<T> partial(static_cast<std::size_t>(nblocks));
@@ -90,6 +88,21 @@ T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
   T acc = init;
   for (index_t b = 0; b < nblocks; ++b) acc = join(acc, out[b]);
   return acc;
+}
+
+// Deterministic reduction: parallel_reduce_blocks with each block folded left from its
+// first element, f(lo), join(.., f(lo + 1)), ...
+template <class Space, class T, class F, class Join = std::plus<>>
+T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  return parallel_reduce_blocks(
+      s, n,
+      [=](index_t lo, index_t hi) {
+        T acc = f(lo);
+        for (index_t i = lo + 1; i < hi; ++i) acc = join(acc, f(i));
+        return acc;
+      },
+      init, join);
 }
 
 // Common joins.

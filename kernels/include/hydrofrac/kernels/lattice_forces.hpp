@@ -109,19 +109,60 @@ void lattice_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView i
   });
 }
 
-// Per-bond pass of the two-pass form: scale[e] = tension / length [N/m^2] (> 0 in tension,
-// repulsion of broken pairs included; 0 for coincident ends), so that the force on either
-// end is scale[e] times the vector to the other end. One value per bond: the costly square
-// root is taken once per bond, and the gather rebuilds the direction from cached positions.
+// Tension / length of a spring of length len [N/m^2] (> 0 in tension, repulsion of broken
+// pairs included; 0 for coincident ends): the force on either end is this times the vector
+// to the other end.
+template <class T>
+inline T spring_scale(T len, T rest, T k, bool broken) {
+  const T f = bond_tension(len, rest, k, broken);
+  return len > T(0) ? f / len : T(0);
+}
+// spring_scale of bond e at the particles' stored positions.
+template <class T>
+inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
+  const index_t i = b.i[e], j = b.j[e];
+  const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+  return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
+}
+
+// Per-bond pass of the two-pass form: scale[e] = bond_scale(e). One value per bond: the
+// costly square root is taken once per bond, and the gather rebuilds the direction from
+// cached positions.
 template <class Space, class T>
 void bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, T* scale) {
-  parallel_for(s, b.n, [=](index_t e) {
-    const index_t i = b.i[e], j = b.j[e];
-    const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    const T len = std::sqrt(dx * dx + dy * dy);
-    const T f = bond_tension(len, b.rest[e], b.k[e], b.broken[e] != 0);
-    scale[e] = len > T(0) ? f / len : T(0);
-  });
+  parallel_for(s, b.n, [=](index_t e) { scale[e] = bond_scale(p, b, e); });
+}
+
+// Walls, body force and external force on particle q at (xq, yq), added to its spring sum
+// (fx, fy): the end of every force gather.
+template <class T>
+inline void add_nonspring_forces(ParticleViewT<T> p, const WallsT<T>& w, BodyForceT<T> g,
+                                 index_t q, T xq, T yq, T& fx, T& fy) {
+  T kx = 0, ky = 0;
+  add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
+  fx += g.fx;
+  fy += g.fy;
+  if (p.fext_x) fx += p.fext_x[q];
+  if (p.fext_y) fy += p.fext_y[q];
+}
+
+// The gather for particle q with scale_of(e) giving bond e's tension / length (the stored
+// scale[e] of pass 1, or bond_scale computed on the spot: the same bits).
+template <class T, class ScaleOf>
+inline void gather_particle_force_with(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                                       ScaleOf scale_of, const WallsT<T>& w, BodyForceT<T> g,
+                                       index_t q) {
+  T fx = 0, fy = 0;
+  const T xq = p.x[q], yq = p.y[q];
+  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
+    const index_t e = inc.bond[c], o = other_end(b, e, q);
+    const T sc = scale_of(e);
+    fx += sc * (p.x[o] - xq);
+    fy += sc * (p.y[o] - yq);
+  }
+  add_nonspring_forces(p, w, g, q, xq, yq, fx, fy);
+  p.fx[q] = fx;
+  p.fy[q] = fy;
 }
 
 // Second pass for particle q: p.fx, p.fy <- sum over its bonds (fixed CSR order) of
@@ -131,21 +172,7 @@ template <class T>
 inline void gather_particle_force(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                   const T* scale, const WallsT<T>& w, BodyForceT<T> g,
                                   index_t q) {
-  T fx = 0, fy = 0, kx = 0, ky = 0;
-  const T xq = p.x[q], yq = p.y[q];
-  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-    const index_t e = inc.bond[c], o = other_end(b, e, q);
-    const T sc = scale[e];
-    fx += sc * (p.x[o] - xq);
-    fy += sc * (p.y[o] - yq);
-  }
-  add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
-  fx += g.fx;
-  fy += g.fy;
-  if (p.fext_x) fx += p.fext_x[q];
-  if (p.fext_y) fy += p.fext_y[q];
-  p.fx[q] = fx;
-  p.fy[q] = fy;
+  gather_particle_force_with(p, b, inc, [scale](index_t e) { return scale[e]; }, w, g, q);
 }
 
 template <class Space, class T>
@@ -166,6 +193,14 @@ struct MaxDotJoin {
   }
 };
 
+// max(|fx|, |fy|) and F . d (0 without d) of particle q's stored force; {0, 0} if it is fixed.
+template <class T>
+inline MaxDot<T> free_max_dot(ParticleViewT<T> p, const T* dx, const T* dy, index_t q) {
+  if (p.flags && (p.flags[q] & particle_fixed)) return MaxDot<T>{};
+  const T ax = std::fabs(p.fx[q]), ay = std::fabs(p.fy[q]);
+  return MaxDot<T>{ax < ay ? ay : ax, dx ? p.fx[q] * dx[q] + p.fy[q] * dy[q] : T(0)};
+}
+
 // gather_bond_forces fused with max_free_force and F . d on the new forces (d may be null:
 // dot = 0): the same values as the separate passes, in one.
 template <class Space, class T>
@@ -176,9 +211,7 @@ MaxDot<T> gather_bond_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b
       s, p.n,
       [=](index_t q) {
         gather_particle_force(p, b, inc, scale, w, g, q);
-        if (p.flags && (p.flags[q] & particle_fixed)) return MaxDot<T>{};
-        const T ax = std::fabs(p.fx[q]), ay = std::fabs(p.fy[q]);
-        return MaxDot<T>{ax < ay ? ay : ax, dx ? p.fx[q] * dx[q] + p.fy[q] * dy[q] : T(0)};
+        return free_max_dot(p, dx, dy, q);
       },
       MaxDot<T>{}, MaxDotJoin{});
 }

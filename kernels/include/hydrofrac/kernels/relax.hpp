@@ -16,6 +16,7 @@
 
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/lattice_stencil.hpp"
 #include "hydrofrac/kernels/relax_kernels.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
@@ -116,12 +117,15 @@ T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, Wal
 }
 
 // Net force into p.fx, p.fy (two owner-computes passes: per bond, then the per-particle CSR
-// gather, which also reduces max |F| and F . d; same bits on any thread count). Returns
-// max |F| over free particles [N/m] and, with a direction d (else null), F . d.
+// gather, which also reduces max |F| and F . d; same bits on any thread count). On a perfect
+// lattice (inc.lattice.nx > 0) one stencil pass computes the same bits without the bond
+// scratch (lattice_stencil.hpp). Returns max |F| over free particles [N/m] and, with a
+// direction d (else null), F . d.
 template <class Space, class T>
 MaxDot<T> net_forces_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                          WallsT<T> w, BodyForceT<T> g, RelaxScratchT<T> scratch, const T* dx,
                          const T* dy) {
+  if (inc.lattice.nx > 0) return stencil_forces_max_dot(s, p, b, inc, w, g, dx, dy);
   bond_forces(s, p, b, scratch.bond_scale);
   return gather_bond_forces_max_dot(s, p, b, inc, scratch.bond_scale, w, g, dx, dy);
 }

@@ -47,13 +47,27 @@ inline index_t other_end(BondViewT<T> b, index_t e, index_t q) {
   return b.i[e] ^ b.j[e] ^ q;
 }
 
+// The layout of a perfect triangular lattice (core's build_lattice), when the bonds are
+// exactly that: particle (i, j) = j nx + i, i in [0, nx) along row j in [0, ny). The up
+// neighbours of (i, j) are (i - 1 + s_j, j + 1) and (i + s_j, j + 1), s_j = shift0 ^ (j & 1).
+// Bonds are numbered particle after particle, each particle's in the order: to (i + 1, j),
+// then to the up neighbours that exist, (i - 1 + s_j) first. So every row but the top one
+// owns 3 nx - 2 bonds, the top one nx - 1, and in the bulk every neighbour and bond index is a
+// fixed offset from the particle (lattice_stencil.hpp). nx = 0: not such a lattice.
+struct LatticeStencil {
+  index_t nx = 0, ny = 0;
+  index_t shift0 = 0;  // s_0, 0 or 1 (build_lattice: 0)
+};
+
 // Each particle's bonds in a fixed (CSR) order, for owner-computes gathers: entries
 // first[p] .. first[p+1]-1 name bond[c], in increasing bond index; the other end of a bond
-// comes from the bond's ends (other_end).
+// comes from the bond's ends (other_end). `lattice` describes the bonds when they form a
+// perfect lattice (nx = 0 otherwise): force kernels then take the stencil form, same bits.
 struct IncidenceView {
   const index_t* first = nullptr;  // n_particles + 1 offsets
   const index_t* bond = nullptr;   // 2 * n_bonds entries
   index_t n = 0;                   // number of particles
+  LatticeStencil lattice{};
 };
 
 // Pressure grid: nodes (i, j), i in [0, nx), j in [0, ny), node (i, j) at

@@ -1,0 +1,262 @@
+// Unit tests of the stencil force kernel of the perfect lattice (lattice_stencil.hpp): the
+// lattice is recognised (and anything else is not), and the stencil pass gives the same bits
+// as the two-pass CSR form (bond_forces + gather_bond_forces_max_dot) on random broken bonds,
+// walls, body force, fext and fixed particles, odd and even nx and ny, both row shifts, on
+// Serial and on Threads with 1 and 2 threads; Mechanics' cg relaxation takes it, same bits.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "hydrofrac/core/lattice_builder.hpp"
+#include "hydrofrac/core/mechanics.hpp"
+#include "hydrofrac/exec/exec.hpp"
+#include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/lattice_stencil.hpp"
+#include "hydrofrac/kernels/relax.hpp"
+
+namespace {
+
+using namespace hf;
+
+std::uint64_t bits(real v) { return std::bit_cast<std::uint64_t>(v); }
+
+// build_lattice(nx, ny) perturbed: random positions, rest lengths, stiffnesses, broken bonds
+// (1 in 7, some of them compressed so they repel), external forces, a few fixed particles,
+// and one bulk pair made coincident (length 0: scale 0).
+Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed) {
+  LatticeSpec s;
+  s.nx = nx;
+  s.ny = ny;
+  Lattice L = build_lattice(s);
+  std::mt19937_64 g(seed);
+  auto u = [&] { return static_cast<real>(g() >> 11) * 0x1.0p-53 - 0.5; };
+  auto& p = L.particles;
+  for (index_t q = 0; q < p.size(); ++q) {
+    p.x[q] += 0.1 * u();
+    p.y[q] += 0.1 * u();
+    p.fext_x[q] = 1e-3 * u();
+    p.fext_y[q] = 1e-3 * u();
+    if (g() % 13 == 0) p.flags[q] |= particle_fixed;
+  }
+  for (index_t e = 0; e < L.bonds.size(); ++e) {
+    L.bonds.k[e] = 1 + 0.5 * u();
+    L.bonds.rest[e] = 1 + 0.1 * u();
+    if (g() % 7 == 0) L.bonds.broken[e] = 1;
+  }
+  const index_t q = (ny / 2) * nx + nx / 2;
+  p.x[q + 1] = p.x[q];
+  p.y[q + 1] = p.y[q];
+  return L;
+}
+
+// Walls cutting into the first and last columns and rows.
+Walls walls_for(const Lattice& L) {
+  const Extent e = lattice_extent(L.particles);
+  Walls w;
+  w.left = e.xmin + 0.3;
+  w.right = e.xmax - 0.3;
+  w.bottom = e.ymin + 0.3;
+  w.top = e.ymax - 0.3;
+  w.k = 3.0;
+  w.active = wall_left | wall_right | wall_bottom | wall_top;
+  return w;
+}
+
+struct Forces {
+  std::vector<real> fx, fy;
+  MaxDot<real> md, md_no_d;
+};
+
+void expect_same_bits(const Forces& a, const Forces& b, const char* what) {
+  ASSERT_EQ(a.fx.size(), b.fx.size());
+  for (std::size_t q = 0; q < a.fx.size(); ++q) {
+    ASSERT_EQ(bits(a.fx[q]), bits(b.fx[q])) << what << " fx, particle " << q;
+    ASSERT_EQ(bits(a.fy[q]), bits(b.fy[q])) << what << " fy, particle " << q;
+  }
+  EXPECT_EQ(bits(a.md.max), bits(b.md.max)) << what;
+  EXPECT_EQ(bits(a.md.dot), bits(b.md.dot)) << what;
+  EXPECT_EQ(bits(a.md_no_d.max), bits(b.md_no_d.max)) << what;
+  EXPECT_EQ(bits(a.md_no_d.dot), bits(b.md_no_d.dot)) << what;
+}
+
+// The two-pass CSR form (the reference) or the stencil pass, with and without a direction d.
+template <class Space>
+Forces forces(Space sp, Lattice& L, IncidenceView inc, const Walls& w, const BodyForce& g,
+              const std::vector<real>& dx, const std::vector<real>& dy, bool stencil) {
+  auto p = L.particles.view();
+  auto b = L.bonds.view();
+  std::vector<real> scale(b.n);
+  Forces f;
+  auto eval = [&](const real* ddx, const real* ddy) {
+    if (stencil) return stencil_forces_max_dot(sp, p, b, inc, w, g, ddx, ddy);
+    bond_forces(sp, p, b, scale.data());
+    return gather_bond_forces_max_dot(sp, p, b, inc, scale.data(), w, g, ddx, ddy);
+  };
+  f.md_no_d = eval(nullptr, nullptr);
+  std::fill(L.particles.fx.begin(), L.particles.fx.end(), 0.0);
+  f.md = eval(dx.data(), dy.data());
+  f.fx = L.particles.fx;
+  f.fy = L.particles.fy;
+  return f;
+}
+
+void check_stencil_matches_csr(Lattice& L, std::uint64_t seed) {
+  const IncidenceView inc = L.bonds.incidence();
+  ASSERT_GT(inc.lattice.nx, 0);
+  const Walls w = walls_for(L);
+  const BodyForce g{1e-5, -2e-4};
+  std::mt19937_64 r(seed);
+  std::vector<real> dx(L.particles.size()), dy(L.particles.size());
+  for (auto* v : {&dx, &dy})
+    for (real& d : *v) d = static_cast<real>(r() >> 11) * 0x1.0p-53 - 0.5;
+  IncidenceView csr = inc;
+  csr.lattice = {};
+  const Forces ref = forces(Serial{}, L, csr, w, g, dx, dy, false);
+  expect_same_bits(forces(Serial{}, L, inc, w, g, dx, dy, true), ref, "Serial");
+  for (int threads : {1, 2}) {
+    set_thread_count(threads);
+    expect_same_bits(forces(Threads{0}, L, inc, w, g, dx, dy, true), ref,
+                     threads == 1 ? "Threads, 1 thread" : "Threads, 2 threads");
+    expect_same_bits(forces(Threads{0}, L, csr, w, g, dx, dy, false), ref, "CSR on Threads");
+    // relax's entry point takes the stencil exactly when the incidence describes a lattice
+    RelaxScratch scratch{};
+    std::vector<real> scale(L.bonds.size());
+    scratch.bond_scale = scale.data();
+    const MaxDot<real> m = net_forces_dot(Threads{0}, L.particles.view(), L.bonds.view(), inc, w,
+                                          g, scratch, dx.data(), dy.data());
+    EXPECT_EQ(bits(m.dot), bits(ref.md.dot));
+  }
+  set_thread_count(0);
+}
+
+TEST(LatticeStencil, BuildLatticeIsRecognised) {
+  for (index_t nx : {2, 3, 7, 10}) {
+    for (index_t ny : {2, 3, 8, 9}) {
+      LatticeSpec s;
+      s.nx = nx;
+      s.ny = ny;
+      const Lattice L = build_lattice(s);
+      const LatticeStencil st = L.bonds.incidence().lattice;
+      EXPECT_EQ(st.nx, nx);
+      EXPECT_EQ(st.ny, ny);
+      EXPECT_EQ(st.shift0, 0);
+      EXPECT_EQ(row_first_bond(st, ny - 1) + nx - 1, L.bonds.size());
+    }
+  }
+  const Lattice B = lattice_in_box(40, 40.0, 30.0, 1.0, 1.0);
+  EXPECT_EQ(B.bonds.incidence().lattice.nx, 40);
+}
+
+TEST(LatticeStencil, OtherBondListsAreNotALattice) {
+  LatticeSpec s;
+  s.nx = 6;
+  s.ny = 5;
+  Lattice L = build_lattice(s);
+  const index_t n = L.particles.size();
+  BondStore& b = L.bonds;
+  const LatticeStencil st = b.incidence().lattice;
+  ASSERT_TRUE(stencil_matches(st, b.i.data(), b.j.data(), b.size(), n));
+  EXPECT_FALSE(stencil_matches(st, b.i.data(), b.j.data(), b.size() - 1, n));
+  EXPECT_FALSE(stencil_matches(st, b.i.data(), b.j.data(), b.size(), n + 1));
+  std::swap(b.j[10], b.j[11]);  // two bonds of one particle reordered
+  EXPECT_FALSE(stencil_matches(st, b.i.data(), b.j.data(), b.size(), n));
+  b.build_incidence(n);
+  EXPECT_EQ(b.incidence().lattice.nx, 0);
+  // Mechanics refuses bonds edited after build_incidence
+  std::swap(b.j[10], b.j[11]);
+  b.build_incidence(n);
+  ASSERT_GT(b.incidence().lattice.nx, 0);
+  b.j[3] = b.j[3] + 1;
+  EXPECT_THROW(Mechanics(L.particles, b, MechanicsParams{}), std::invalid_argument);
+  // a lattice with one bond removed is not one
+  BondStore c;
+  for (index_t e = 1; e < L.bonds.size(); ++e) c.add(L.bonds.i[e], L.bonds.j[e], 1, 1, 1);
+  c.build_incidence(n);
+  EXPECT_EQ(c.incidence().lattice.nx, 0);
+  EXPECT_EQ(find_lattice_stencil(c.i.data(), c.j.data(), 0, n).nx, 0);
+}
+
+TEST(LatticeStencil, SameBitsAsTheTwoPassCsrForm) {
+  // odd and even nx and ny; the larger ones span several reduction blocks (2048 particles)
+  // and run in parallel on two threads
+  const index_t sizes[][2] = {{5, 4}, {6, 5}, {9, 8}, {10, 7}, {31, 40}, {64, 65}, {97, 50}};
+  std::uint64_t seed = 1;
+  for (const auto& nxy : sizes) {
+    SCOPED_TRACE(testing::Message() << "nx " << nxy[0] << ", ny " << nxy[1]);
+    Lattice L = random_lattice(nxy[0], nxy[1], seed++);
+    check_stencil_matches_csr(L, seed++);
+  }
+}
+
+// A lattice whose row 0 is an odd row of build_lattice (shift0 = 1): build_lattice(nx, ny + 1)
+// without its bottom row, bonds kept in their order.
+TEST(LatticeStencil, SameBitsWithRowZeroShifted) {
+  for (index_t nx : {8, 33}) {
+    const index_t ny = 70;
+    Lattice full = random_lattice(nx, ny + 1, 100 + nx);
+    Lattice L = random_lattice(nx, ny, 1);  // storage of the right size, overwritten
+    auto& p = L.particles;
+    for (index_t q = 0; q < p.size(); ++q) {
+      const index_t f = q + nx;
+      p.x[q] = full.particles.x[f];
+      p.y[q] = full.particles.y[f];
+      p.fext_x[q] = full.particles.fext_x[f];
+      p.fext_y[q] = full.particles.fext_y[f];
+      p.flags[q] = full.particles.flags[f];
+    }
+    BondStore b;
+    const BondStore& fb = full.bonds;
+    for (index_t e = 0; e < fb.size(); ++e) {
+      if (fb.i[e] < nx) continue;
+      const index_t k = b.add(fb.i[e] - nx, fb.j[e] - nx, fb.rest[e], fb.k[e], 1.0);
+      b.broken[k] = fb.broken[e];
+    }
+    b.build_incidence(p.size());
+    L.bonds = b;
+    const LatticeStencil st = L.bonds.incidence().lattice;
+    EXPECT_EQ(st.nx, nx);
+    EXPECT_EQ(st.ny, ny);
+    EXPECT_EQ(st.shift0, 1);
+    check_stencil_matches_csr(L, nx);
+  }
+}
+
+// Mechanics relaxes by cg on the stencil path when the bonds form a lattice; forgetting the
+// stencil (CSR path) gives the same bits after a whole relaxation.
+TEST(LatticeStencil, MechanicsRelaxationIsUnchanged) {
+  Lattice a = random_lattice(41, 48, 7);
+  for (index_t q = 0; q < a.particles.size(); ++q) {
+    a.particles.fext_x[q] *= 1e-3;
+    a.particles.fext_y[q] *= 1e-3;
+  }
+  Lattice b = a;
+  ASSERT_GT(a.bonds.incidence().lattice.nx, 0);
+  b.bonds.lattice = {};
+  MechanicsParams prm;
+  prm.scheme = RelaxScheme::cg;
+  prm.tolerance = 1e-9;
+  prm.max_iterations = 300;
+  prm.min_parallel = 0;
+  prm.gravity = 9.81;
+  prm.solid_density = 2.0;
+  prm.particle_area = 1e-6;
+  prm.walls[0] = {true, lattice_extent(a.particles).xmin + 0.2, 0, false, 0};
+  set_thread_count(2);
+  Mechanics ma(a.particles, a.bonds, prm), mb(b.particles, b.bonds, prm);
+  const RelaxReport ra = ma.relax(), rb = mb.relax();
+  set_thread_count(0);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_EQ(bits(ra.residual), bits(rb.residual));
+  EXPECT_GT(ra.iterations, 5);
+  for (index_t q = 0; q < a.particles.size(); ++q) {
+    ASSERT_EQ(bits(a.particles.x[q]), bits(b.particles.x[q])) << q;
+    ASSERT_EQ(bits(a.particles.y[q]), bits(b.particles.y[q])) << q;
+  }
+  EXPECT_EQ(bits(ma.compute_forces()), bits(mb.compute_forces()));
+}
+
+}  // namespace
