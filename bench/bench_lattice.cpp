@@ -75,14 +75,26 @@ constexpr std::size_t probe_size(index_t particles) {
   return static_cast<std::size_t>(particles) * 6;  // same footprint order as the lattice arrays
 }
 
+// The cached lattice at state.range(0) and its views, on state.range(1) threads.
+struct LatticeBench {
+  int threads;
+  hfbench::ThreadScope scope;
+  BenchR1& r;
+  ParticleView p;
+  BondView b;
+  IncidenceView inc;
+  explicit LatticeBench(const benchmark::State& state)
+      : threads(static_cast<int>(state.range(1))),
+        scope(threads),
+        r(perturbed(static_cast<index_t>(state.range(0)))),
+        p(r.lattice.particles.view()),
+        b(r.lattice.bonds.view()),
+        inc(r.lattice.bonds.incidence()) {}
+};
+
 void BM_lattice_forces(benchmark::State& state) {
-  const auto nx = static_cast<index_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  hfbench::ThreadScope scope(threads);
-  BenchR1& r = perturbed(nx);
-  const auto p = r.lattice.particles.view();
-  const auto b = r.lattice.bonds.view();
-  const auto inc = r.lattice.bonds.incidence();
+  const LatticeBench l(state);
+  const auto& [threads, scope, r, p, b, inc] = l;
   for (auto _ : state) {
     lattice_forces(Threads{}, p, b, inc, Walls{}, BodyForce{});
     benchmark::ClobberMemory();
@@ -92,13 +104,8 @@ void BM_lattice_forces(benchmark::State& state) {
 BENCHMARK(BM_lattice_forces)->Apply(lattice_sizes);
 
 void BM_bond_forces_two_pass(benchmark::State& state) {
-  const auto nx = static_cast<index_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  hfbench::ThreadScope scope(threads);
-  BenchR1& r = perturbed(nx);
-  const auto p = r.lattice.particles.view();
-  const auto b = r.lattice.bonds.view();
-  const auto inc = r.lattice.bonds.incidence();
+  const LatticeBench l(state);
+  const auto& [threads, scope, r, p, b, inc] = l;
   std::vector<real> scale(b.n);
   for (auto _ : state) {
     bond_forces(Threads{}, p, b, scale.data());
@@ -112,13 +119,8 @@ BENCHMARK(BM_bond_forces_two_pass)->Apply(lattice_sizes);
 // The same net force in stencil form (perfect lattice: one pass, no bond scratch, same bits),
 // with max |F| over free particles reduced.
 void BM_stencil_forces(benchmark::State& state) {
-  const auto nx = static_cast<index_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  hfbench::ThreadScope scope(threads);
-  BenchR1& r = perturbed(nx);
-  const auto p = r.lattice.particles.view();
-  const auto b = r.lattice.bonds.view();
-  const auto inc = r.lattice.bonds.incidence();
+  const LatticeBench l(state);
+  const auto& [threads, scope, r, p, b, inc] = l;
   if (inc.lattice.nx == 0) state.SkipWithError("not a perfect lattice");
   for (auto _ : state)
     benchmark::DoNotOptimize(stencil_forces_max_dot(Threads{}, p, b, inc, Walls{}, BodyForce{},
@@ -128,25 +130,14 @@ void BM_stencil_forces(benchmark::State& state) {
 }
 BENCHMARK(BM_stencil_forces)->Apply(lattice_sizes);
 
-// The cached lattice at state.range(0) with its sor colouring, on state.range(1) threads.
-struct SorBench {
-  int threads;
-  hfbench::ThreadScope scope;
-  BenchR1& r;
+// LatticeBench with the sor colouring.
+struct SorBench : LatticeBench {
   Mechanics m;
   const Colouring& c;
-  ParticleView p;
-  BondView b;
-  IncidenceView inc;
   explicit SorBench(const benchmark::State& state)
-      : threads(static_cast<int>(state.range(1))),
-        scope(threads),
-        r(perturbed(static_cast<index_t>(state.range(0)))),
+      : LatticeBench(state),
         m(r.lattice.particles, r.lattice.bonds, MechanicsParams{}),
-        c(m.colouring()),
-        p(r.lattice.particles.view()),
-        b(r.lattice.bonds.view()),
-        inc(r.lattice.bonds.incidence()) {}
+        c(m.colouring()) {}
 };
 
 // One sor sweep (all colours) as relax_sor runs it on one thread (the colour wavefront over
@@ -183,13 +174,8 @@ BENCHMARK(BM_sor_colour_sweep)->Apply(lattice_sizes);
 // `stencil` the stencil pass relax_cg takes on a perfect lattice), the preconditioner (with
 // both Polak-Ribiere dots) and the direction update (with F . d).
 void cg_iteration_bench(benchmark::State& state, bool stencil) {
-  const auto nx = static_cast<index_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  hfbench::ThreadScope scope(threads);
-  BenchR1& r = perturbed(nx);
-  const auto p = r.lattice.particles.view();
-  const auto b = r.lattice.bonds.view();
-  const auto inc = r.lattice.bonds.incidence();
+  const LatticeBench l(state);
+  const auto& [threads, scope, r, p, b, inc] = l;
   const Threads sp{};
   std::vector<real> zx(p.n), zy(p.n), dx(p.n), dy(p.n), scale(b.n);
   lattice_forces(sp, p, b, inc, Walls{}, BodyForce{});

@@ -59,6 +59,21 @@ void parallel_for(Space s, Extent2 e, F f) {
   });
 }
 
+// f(j0, j1) for the groups of `rows` consecutive rows [j0, j1) of e (the last one may be
+// shorter), groups in parallel: for kernels that carry data from row to row. The serial
+// threshold of Threads counts all nx * ny items.
+template <class Space, class F>
+void parallel_for_rows(Space s, Extent2 e, index_t rows, F f) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  const index_t ny = e.ny, groups = (e.ny + rows - 1) / rows;
+  if constexpr (std::is_same_v<Space, Threads>)
+    s.min_parallel = static_cast<long long>(e.nx) * e.ny >= s.min_parallel ? 0 : groups + 1;
+  parallel_for(s, groups, [=](index_t gi) {
+    const index_t j0 = gi * rows;
+    f(j0, j0 + rows < ny ? j0 + rows : ny);
+  });
+}
+
 // Block size of the deterministic reduction.
 inline constexpr index_t reduce_block = 2048;
 

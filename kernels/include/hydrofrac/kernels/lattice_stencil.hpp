@@ -3,7 +3,8 @@
 // over columns vectorises where the CSR gathers of lattice_forces.hpp do not. The same
 // per-bond formula (spring_scale) and summation order (increasing bond index) as
 // bond_forces + gather_bond_forces_max_dot: the same bits. Edge columns and the bottom and top
-// rows take the CSR gather; no bond-sized scratch (each bond's scale is taken at both ends).
+// rows take the CSR gather. No bond-sized scratch: each bond's scale is computed once into a
+// tile on the stack (the up bonds of the row below a group of rows twice).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -57,116 +58,128 @@ inline LatticeStencil find_lattice_stencil(const index_t* bi, const index_t* bj,
   return {};
 }
 
-// Columns per tile of stencil_row_forces (its scratch: 5 tile-sized arrays on the stack).
+// Columns per tile and rows per work item of stencil_forces (its scratch: 7 tile-sized
+// arrays on the stack; each work item recomputes the up bonds of the row below it).
 inline constexpr index_t stencil_tile = 256;
+inline constexpr index_t stencil_rows = 16;
 
-// Spring forces on particles (i0 .. i1-1, j) of a bulk row (0 < j < ny - 1, 2 <= i0,
-// i1 <= nx - 2) plus walls, body force and external force, into p.fx, p.fy. Per tile of
-// columns: the scales of row j's own bonds (E, and up to (i - 1 + s), (i + s)) and of row
-// j - 1's up bonds, then the gather over the bonds in increasing index: the two down
-// neighbours, W, E and the two up neighbours. Each loop vectorises over columns.
+// Scales of row r's own bonds (r <= ny - 2) of particles c0 .. c0 + m - 1 (1 <= c0,
+// c0 + m <= nx - 1, m <= stencil_tile + 2): to E (se), to the up neighbours (i - 1 + s) (sa)
+// and (i + s) (sb). bf is scratch: the bonds' broken flags as T, so that the byte-wide flags
+// do not set the vector length (64 lanes would leave long scalar remainders).
 template <class T>
-inline void stencil_row_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st,
-                               const WallsT<T>& w, BodyForceT<T> g, index_t j, index_t i0,
-                               index_t i1) {
-  const index_t nx = st.nx, s = row_shift(st, j), row = j * nx;
-  // Bond of particle i of row j to its E neighbour: own + 3 i; up neighbours: + 1, + 2.
-  const index_t own = row_first_bond(st, j) - 1 + s;
-  const index_t below = row_first_bond(st, j - 1) - s;  // the same for row j - 1 (shift 1 - s)
+inline void stencil_own_scales(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st, index_t r,
+                               index_t c0, index_t m, T* bf, T* se, T* sa, T* sb) {
+  const index_t nx = st.nx, s = row_shift(st, r), row = r * nx;
+  const index_t e0 = row_first_bond(st, r) - 1 + s + 3 * c0;  // bond of c0 to its E neighbour
   const T* x = p.x;
   const T* y = p.y;
   const T* rest = b.rest;
   const T* k = b.k;
-  const std::uint8_t* broken = b.broken;
-  T* fxo = p.fx;
-  T* fyo = p.fy;
+  for (index_t c = 0; c < 3 * m; ++c) bf[c] = b.broken[e0 + c] ? T(1) : T(0);
   auto scale = [=](index_t q, index_t o, index_t e) {
     const T dx = x[o] - x[q], dy = y[o] - y[q];
-    return spring_scale(std::sqrt(dx * dx + dy * dy), rest[e], k[e], broken[e] != 0);
+    return spring_scale(std::sqrt(dx * dx + dy * dy), rest[e0 + e], k[e0 + e], bf[e] != T(0));
   };
-  for (index_t t0 = i0; t0 < i1; t0 += stencil_tile) {
-    const index_t t1 = std::min(i1, t0 + stencil_tile);
-    // own[c - c0] for columns c0 = t0 - 1 .. t1 - 1; down[c - d0] for row j - 1's particles
-    // d0 = t0 - 1 + s .. t1 + s - 1 (their up bonds reach columns t0 .. t1 - 1 of row j).
-    T se[stencil_tile + 1], sa[stencil_tile + 1], sb[stencil_tile + 1];
-    T da[stencil_tile + 1], db[stencil_tile + 1];
-    const index_t c0 = t0 - 1, d0 = t0 - 1 + s, m = t1 - t0 + 1;
 #pragma omp simd
-    for (index_t c = 0; c < m; ++c) {
-      const index_t q = row + c0 + c, e = own + 3 * (c0 + c);
-      se[c] = scale(q, q + 1, e);
-      sa[c] = scale(q, q + nx - 1 + s, e + 1);
-      sb[c] = scale(q, q + nx + s, e + 2);
-    }
+  for (index_t c = 0; c < m; ++c) {
+    const index_t q = row + c0 + c;
+    se[c] = scale(q, q + 1, 3 * c);
+    sa[c] = scale(q, q + nx - 1 + s, 3 * c + 1);
+    sb[c] = scale(q, q + nx + s, 3 * c + 2);
+  }
+}
+
+// Spring forces on particles (t0 .. t1 - 1, j) of a bulk row (0 < j < ny - 1, 2 <= t0,
+// t1 <= nx - 2) plus walls, body force and external force, into p.fx, p.fy, from the scales
+// of row j - 1 (da, db) and row j (se, sa, sb) of particles from c0 = t0 - 1 on. The bonds in
+// increasing index: the two down neighbours, W, E and the two up neighbours.
+template <class T>
+inline void stencil_gather(ParticleViewT<T> p, LatticeStencil st, const WallsT<T>& w,
+                           BodyForceT<T> g, index_t j, index_t t0, index_t t1, const T* da,
+                           const T* db, const T* se, const T* sa, const T* sb) {
+  const index_t nx = st.nx, s = row_shift(st, j), row = j * nx, c0 = t0 - 1;
+  const T* x = p.x;
+  const T* y = p.y;
+  T* fxo = p.fx;
+  T* fyo = p.fy;
 #pragma omp simd
-    for (index_t c = 0; c < m; ++c) {
-      const index_t q = row - nx + d0 + c, e = below + 3 * (d0 + c);
-      da[c] = scale(q, q + nx - s, e + 1);
-      db[c] = scale(q, q + nx + 1 - s, e + 2);
-    }
-#pragma omp simd
-    for (index_t i = t0; i < t1; ++i) {
-      const index_t q = row + i, c = i - c0;
-      const T xq = x[q], yq = y[q];
-      T fx = 0, fy = 0;
-      auto spring = [&](index_t o, T sc) {
-        fx += sc * (x[o] - xq);
-        fy += sc * (y[o] - yq);
-      };
-      spring(q - nx - 1 + s, db[i - 1 + s - d0]);
-      spring(q - nx + s, da[i + s - d0]);
-      spring(q - 1, se[c - 1]);
-      spring(q + 1, se[c]);
-      spring(q + nx - 1 + s, sa[c]);
-      spring(q + nx + s, sb[c]);
-      add_nonspring_forces(p, w, g, q, xq, yq, fx, fy);
-      fxo[q] = fx;
-      fyo[q] = fy;
+  for (index_t i = t0; i < t1; ++i) {
+    const index_t q = row + i, c = i - c0;
+    const T xq = x[q], yq = y[q];
+    T fx = 0, fy = 0;
+    auto spring = [&](index_t o, T sc) {
+      fx += sc * (x[o] - xq);
+      fy += sc * (y[o] - yq);
+    };
+    spring(q - nx - 1 + s, db[c - 1 + s]);
+    spring(q - nx + s, da[c + s]);
+    spring(q - 1, se[c - 1]);
+    spring(q + 1, se[c]);
+    spring(q + nx - 1 + s, sa[c]);
+    spring(q + nx + s, sb[c]);
+    add_nonspring_forces(p, w, g, q, xq, yq, fx, fy);
+    fxo[q] = fx;
+    fyo[q] = fy;
+  }
+}
+
+// Bulk rows j0 .. j1 - 1 (0 < j0, j1 < ny), columns 2 .. nx - 3, tile by tile: each row's
+// own scales, computed once, serve its gather and then, as the row below, the next row's.
+template <class T>
+inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st,
+                                const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
+  constexpr index_t n = stencil_tile + 2;
+  T bf[3 * n], se[2][n], sa[2][n], sb[2][n];
+  for (index_t t0 = 2; t0 < st.nx - 2; t0 += stencil_tile) {
+    const index_t t1 = std::min(st.nx - 2, t0 + stencil_tile);
+    const index_t c0 = t0 - 1, m = t1 - t0 + 2;  // particles c0 .. t1 of each row
+    stencil_own_scales(p, b, st, j0 - 1, c0, m, bf, se[0], sa[0], sb[0]);
+    for (index_t j = j0; j < j1; ++j) {
+      const int cur = (j - j0 + 1) & 1, below = cur ^ 1;
+      stencil_own_scales(p, b, st, j, c0, m, bf, se[cur], sa[cur], sb[cur]);
+      stencil_gather(p, st, w, g, j, t0, t1, sa[below], sb[below], se[cur], sa[cur], sb[cur]);
     }
   }
 }
 
-// Net force on particles [lo, hi) into p.fx, p.fy: the stencil in the bulk, the CSR gather
-// (with each bond's scale computed on the spot) elsewhere.
-template <class T>
-inline void stencil_forces_range(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
-                                 const WallsT<T>& w, BodyForceT<T> g, index_t lo, index_t hi) {
+// Net force into p.fx, p.fy on the lattice inc.lattice (nx > 0): the stencil in the bulk, the
+// CSR gather (each bond's scale computed on the spot) on the bottom and top rows and the two
+// columns at either end of the others. The same bits as bond_forces + gather_bond_forces.
+template <class Space, class T>
+void stencil_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                    WallsT<T> w, BodyForceT<T> g) {
   const LatticeStencil st = inc.lattice;
-  auto csr = [&](index_t a, index_t z) {
-    for (index_t q = a; q < z; ++q)
-      gather_particle_force_with(
-          p, b, inc, [=](index_t e) { return bond_scale(p, b, e); }, w, g, q);
-  };
-  for (index_t q = lo; q < hi;) {
-    const index_t j = q / st.nx, row = j * st.nx;
-    const index_t end = std::min(hi, row + st.nx);
-    const index_t a = std::max(q, row + 2), z = std::min(end, row + st.nx - 2);
-    if (j == 0 || j == st.ny - 1 || a >= z) {
-      csr(q, end);
-    } else {
-      csr(q, a);
-      stencil_row_forces(p, b, st, w, g, j, a - row, z - row);
-      csr(z, end);
+  parallel_for_rows(s, Extent2{st.nx, st.ny}, stencil_rows, [=](index_t j0, index_t j1) {
+    auto csr = [&](index_t a, index_t z) {
+      for (index_t q = a; q < z; ++q)
+        gather_particle_force_with(
+            p, b, inc, [=](index_t e) { return bond_scale(p, b, e); }, w, g, q);
+    };
+    const bool bulk_columns = st.nx > 4;
+    for (index_t j = j0; j < j1; ++j) {
+      const index_t row = j * st.nx;
+      if (j == 0 || j == st.ny - 1 || !bulk_columns) {
+        csr(row, row + st.nx);
+      } else {
+        csr(row, row + 2);
+        csr(row + st.nx - 2, row + st.nx);
+      }
     }
-    q = end;
-  }
+    const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);
+    if (bulk_columns && b0 < b1) stencil_bulk_forces(p, b, st, w, g, b0, b1);
+  });
 }
 
 // gather_bond_forces_max_dot's result (p.fx, p.fy <- net force; returns max |F| over free
-// particles and F . d, d may be null) on the lattice inc.lattice (inc.lattice.nx > 0), in
-// one pass and without scratch. Each reduction block computes its forces, then folds them.
+// particles and F . d, d may be null) on the lattice inc.lattice (inc.lattice.nx > 0): the
+// stencil force pass, then the same reduction. Needs no scratch.
 template <class Space, class T>
 MaxDot<T> stencil_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                  WallsT<T> w, BodyForceT<T> g, const T* dx, const T* dy) {
-  return parallel_reduce_blocks(
-      s, p.n,
-      [=](index_t lo, index_t hi) {
-        stencil_forces_range(p, b, inc, w, g, lo, hi);
-        MaxDot<T> acc = free_max_dot(p, dx, dy, lo);
-        for (index_t q = lo + 1; q < hi; ++q) acc = MaxDotJoin{}(acc, free_max_dot(p, dx, dy, q));
-        return acc;
-      },
-      MaxDot<T>{}, MaxDotJoin{});
+  stencil_forces(s, p, b, inc, w, g);
+  return parallel_reduce(
+      s, p.n, [=](index_t q) { return free_max_dot(p, dx, dy, q); }, MaxDot<T>{}, MaxDotJoin{});
 }
 
 }  // namespace hf
