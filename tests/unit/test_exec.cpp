@@ -83,6 +83,22 @@ TEST(ParallelFor2D, VisitsEveryCellOnce) {
   for (int v : count) ASSERT_EQ(v, 1);
 }
 
+TEST(ParallelForRows, VisitsEveryRowOnceInGroups) {
+  const Extent2 e{37, 53};
+  std::vector<int> count(e.ny, 0), size(e.ny, 0);
+  int* c = count.data();
+  int* n = size.data();
+  Threads s;
+  s.min_parallel = 0;
+  parallel_for_rows(s, e, 8, [=](index_t j0, index_t j1) {
+    for (index_t j = j0; j < j1; ++j) c[j] += 1, n[j] = j1 - j0;
+  });
+  for (index_t j = 0; j < e.ny; ++j) {
+    ASSERT_EQ(count[j], 1);
+    ASSERT_EQ(size[j], j < 48 ? 8 : 5) << j;
+  }
+}
+
 template <class Space>
 double sum_with(Space s, const std::vector<double>& v) {
   const double* d = v.data();

@@ -46,19 +46,6 @@ void parallel_for(Threads s, index_t n, F f) {
                 });
 }
 
-// f(i, j) for i in [0, e.nx), j in [0, e.ny). Rows j run in parallel, i innermost.
-// The serial threshold of Threads counts all nx * ny items.
-template <class Space, class F>
-void parallel_for(Space s, Extent2 e, F f) {
-  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
-  const index_t nx = e.nx;
-  if constexpr (std::is_same_v<Space, Threads>)
-    s.min_parallel = static_cast<long long>(e.nx) * e.ny >= s.min_parallel ? 0 : e.ny + 1;
-  parallel_for(s, e.ny, [=](index_t j) {
-    for (index_t i = 0; i < nx; ++i) f(i, j);
-  });
-}
-
 // f(j0, j1) for the groups of `rows` consecutive rows [j0, j1) of e (the last one may be
 // shorter), groups in parallel: for kernels that carry data from row to row. The serial
 // threshold of Threads counts all nx * ny items.
@@ -74,23 +61,37 @@ void parallel_for_rows(Space s, Extent2 e, index_t rows, F f) {
   });
 }
 
+// f(i, j) for i in [0, e.nx), j in [0, e.ny). Rows j run in parallel, i innermost.
+// The serial threshold of Threads counts all nx * ny items.
+template <class Space, class F>
+void parallel_for(Space s, Extent2 e, F f) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  const index_t nx = e.nx;
+  parallel_for_rows(s, e, 1, [=](index_t j0, index_t j1) {
+    for (index_t j = j0; j < j1; ++j)
+      for (index_t i = 0; i < nx; ++i) f(i, j);
+  });
+}
+
 // Block size of the deterministic reduction.
 inline constexpr index_t reduce_block = 2048;
 
-// Deterministic reduction over the fixed blocks [b*B, min(n, (b+1)*B)), B = reduce_block:
-// returns init joined, in block order, with fb(lo, hi), each block's partial result. The
-// blocks depend only on n, so the bits are the same on every space and thread count. For
-// kernels that work on a block as a whole (a vectorised pass, then the fold).
-template <class Space, class T, class FB, class Join = std::plus<>>
-T parallel_reduce_blocks(Space s, index_t n, FB fb, T init, Join join = {}) {
-  static_assert(is_kernel_safe_v<FB>, "kernel functors must be trivially copyable");
+// Deterministic reduction: returns init joined, in order, with the partial results of the
+// fixed blocks [b*B, (b+1)*B), each folded left from its first element f(lo). The blocks
+// depend only on n, so the bits are the same on every space and thread count.
+template <class Space, class T, class F, class Join = std::plus<>>
+T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
   static_assert(is_kernel_safe_v<Join>, "join functors must be trivially copyable");
   static_assert(std::is_trivially_copyable_v<T>, "reduction values must be trivially copyable");
   if (n <= 0) return init;
   const index_t nblocks = (n + reduce_block - 1) / reduce_block;
   auto block_value = [=](index_t b) {
     const index_t lo = b * reduce_block;
-    return fb(lo, std::min<index_t>(n, lo + reduce_block));
+    const index_t hi = std::min<index_t>(n, lo + reduce_block);
+    T acc = f(lo);
+    for (index_t i = lo + 1; i < hi; ++i) acc = join(acc, f(i));
+    return acc;
   };
   if (nblocks == 1) return join(init, block_value(0));
   std::vector<T> partial(static_cast<std::size_t>(nblocks));
@@ -103,21 +104,6 @@ T parallel_reduce_blocks(Space s, index_t n, FB fb, T init, Join join = {}) {
   T acc = init;
   for (index_t b = 0; b < nblocks; ++b) acc = join(acc, out[b]);
   return acc;
-}
-
-// Deterministic reduction: parallel_reduce_blocks with each block folded left from its
-// first element, f(lo), join(.., f(lo + 1)), ...
-template <class Space, class T, class F, class Join = std::plus<>>
-T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
-  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
-  return parallel_reduce_blocks(
-      s, n,
-      [=](index_t lo, index_t hi) {
-        T acc = f(lo);
-        for (index_t i = lo + 1; i < hi; ++i) acc = join(acc, f(i));
-        return acc;
-      },
-      init, join);
 }
 
 // Common joins.
