@@ -154,8 +154,9 @@ class Mechanics {
   StrengthRng& rng() { return rng_; }
 
   // Net force into particles.fx/fy (two passes: per bond, then the per-particle CSR gather;
-  // measured ~1.3-2x faster than the fused gather, which sor uses particle by particle);
-  // returns max |F| / (k a) over free particles.
+  // measured ~1.3-2x faster than the fused gather, which sor uses particle by particle; on a
+  // perfect lattice, bonds.incidence().lattice, the stencil form: same bits); returns
+  // max |F| / (k a) over free particles.
   real compute_forces();
   // Relax to equilibrium with the configured scheme (or `scheme`): walls, body force and the
   // particles' fext_x/fext_y (seepage forces) all act; fixed particles stay put. With servo
