@@ -46,16 +46,30 @@ void parallel_for(Threads s, index_t n, F f) {
                 });
 }
 
+// f(j0, j1) for the groups of `rows` consecutive rows [j0, j1) of e (the last one may be
+// shorter), groups in parallel: for kernels that carry data from row to row. The serial
+// threshold of Threads counts all nx * ny items.
+template <class Space, class F>
+void parallel_for_rows(Space s, Extent2 e, index_t rows, F f) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  const index_t ny = e.ny, groups = (e.ny + rows - 1) / rows;
+  if constexpr (std::is_same_v<Space, Threads>)
+    s.min_parallel = static_cast<long long>(e.nx) * e.ny >= s.min_parallel ? 0 : groups + 1;
+  parallel_for(s, groups, [=](index_t gi) {
+    const index_t j0 = gi * rows;
+    f(j0, j0 + rows < ny ? j0 + rows : ny);
+  });
+}
+
 // f(i, j) for i in [0, e.nx), j in [0, e.ny). Rows j run in parallel, i innermost.
 // The serial threshold of Threads counts all nx * ny items.
 template <class Space, class F>
 void parallel_for(Space s, Extent2 e, F f) {
   static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
   const index_t nx = e.nx;
-  if constexpr (std::is_same_v<Space, Threads>)
-    s.min_parallel = static_cast<long long>(e.nx) * e.ny >= s.min_parallel ? 0 : e.ny + 1;
-  parallel_for(s, e.ny, [=](index_t j) {
-    for (index_t i = 0; i < nx; ++i) f(i, j);
+  parallel_for_rows(s, e, 1, [=](index_t j0, index_t j1) {
+    for (index_t j = j0; j < j1; ++j)
+      for (index_t i = 0; i < nx; ++i) f(i, j);
   });
 }
 
