@@ -7,13 +7,18 @@
 
 namespace hf {
 
-LatticeBlock rotated_block(real theta, real Lx, real Ly, real a, real k) {
+LatticeBlock rotated_block(real theta, real Lx, real Ly, real a, real k,
+                           LatticeOrientation orientation) {
   const real R = 0.5 * std::hypot(Lx, Ly) + 3 * a;
   LatticeSpec s;
+  s.orientation = orientation;
   s.spacing = a;
   s.stiffness = k;
-  s.nx = static_cast<index_t>(2 * R / a) + 2;
-  s.ny = static_cast<index_t>(2 * R / (a * 0.5 * std::numbers::sqrt3)) + 2;
+  const index_t along = static_cast<index_t>(2 * R / a) + 2;
+  const index_t across = static_cast<index_t>(2 * R / (a * 0.5 * std::numbers::sqrt3)) + 2;
+  const bool columns = orientation == LatticeOrientation::columns;
+  s.nx = columns ? across : along;
+  s.ny = columns ? along : across;
   s.x0 = -R;
   s.y0 = -R;
   const Lattice L = build_lattice(s);
@@ -92,7 +97,8 @@ StrainFit fit_strain(const std::vector<real>& X, const std::vector<real>& Y,
 UniaxialResult uniaxial_squeeze(const UniaxialTest& t) {
   const real a = 1;
   const real Lx = t.along_y ? 40 : 48, Ly = t.along_y ? 48 : 40;
-  LatticeBlock blk = rotated_block(t.theta_deg * std::numbers::pi / 180, Lx, Ly, a, t.k);
+  LatticeBlock blk =
+      rotated_block(t.theta_deg * std::numbers::pi / 180, Lx, Ly, a, t.k, t.orientation);
   const std::vector<real> X = blk.p.x, Y = blk.p.y;
   MechanicsParams mp;
   mp.scheme = t.scheme;

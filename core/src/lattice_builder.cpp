@@ -17,7 +17,7 @@ index_t rows_for_height(real height, real spacing) {
 
 Lattice build_lattice(const LatticeSpec& spec) {
   if (spec.nx < 2 || spec.ny < 2)
-    throw std::invalid_argument("build_lattice: need at least 2 particles per row and 2 rows");
+    throw std::invalid_argument("build_lattice: need at least 2 particles along x and along y");
   if (!(spec.spacing > 0)) throw std::invalid_argument("build_lattice: spacing must be positive");
   if (!(spec.stiffness > 0)) throw std::invalid_argument("build_lattice: stiffness must be positive");
   if (!(spec.strength > 0)) throw std::invalid_argument("build_lattice: strength must be positive");
@@ -44,8 +44,11 @@ Lattice build_lattice(const LatticeSpec& spec) {
     }
   }
   auto& b = L.bonds;
-  const std::size_t nb = static_cast<std::size_t>(ny) * (nx - 1) +
-                         static_cast<std::size_t>(ny - 1) * (2 * nx - 1);
+  const bool columns = spec.orientation == LatticeOrientation::columns;
+  const std::size_t nb = columns ? static_cast<std::size_t>(nx) * (ny - 1) +
+                                       static_cast<std::size_t>(nx - 1) * (2 * ny - 1)
+                                 : static_cast<std::size_t>(ny) * (nx - 1) +
+                                       static_cast<std::size_t>(ny - 1) * (2 * nx - 1);
   for (auto* v : {&b.rest, &b.k}) v->reserve(nb);
   b.strength.reserve(nb);
   b.i.reserve(nb);
@@ -55,6 +58,20 @@ Lattice build_lattice(const LatticeSpec& spec) {
   for (index_t j = 0; j < ny; ++j) {
     for (index_t i = 0; i < nx; ++i) {
       const index_t q = j * nx + i;
+      if (columns) {
+        if (j + 1 < ny) bond(q, q + nx);  // (i, j+1)
+        if (i + 1 < nx) {
+          const index_t right = q + 1;  // (i+1, j)
+          if (i & 1) {
+            bond(q, right);
+            if (j + 1 < ny) bond(q, right + nx);
+          } else {
+            if (j > 0) bond(q, right - nx);
+            bond(q, right);
+          }
+        }
+        continue;
+      }
       if (i + 1 < nx) bond(q, q + 1);
       if (j + 1 < ny) {
         const index_t up = q + nx;  // (i, j+1)
@@ -72,16 +89,31 @@ Lattice build_lattice(const LatticeSpec& spec) {
   return L;
 }
 
-Lattice lattice_in_box(index_t nx, real width, real height, real stiffness, real strength) {
+LatticeCounts lattice_counts(index_t nx, real width, real height, LatticeOrientation orientation) {
+  const real a = width / nx;
+  if (orientation == LatticeOrientation::columns)
+    return {rows_for_height(width, a), static_cast<index_t>(std::lround(height / a))};
+  return {nx, rows_for_height(height, a)};
+}
+
+Lattice lattice_in_box(index_t nx, real width, real height, real stiffness, real strength,
+                       LatticeOrientation orientation) {
   if (nx < 2) throw std::invalid_argument("lattice_in_box: need at least 2 particles per row");
   if (!(width > 0) || !(height > 0))
     throw std::invalid_argument("lattice_in_box: box width and height must be positive");
   LatticeSpec s;
-  s.nx = nx;
+  s.orientation = orientation;
   s.spacing = width / nx;
-  s.ny = rows_for_height(height, s.spacing);
-  s.x0 = 0.25 * s.spacing;
-  s.y0 = 0.5 * (height - (s.ny - 1) * s.spacing * half_sqrt3);
+  const LatticeCounts n = lattice_counts(nx, width, height, orientation);
+  s.nx = n.nx;
+  s.ny = n.ny;
+  if (orientation == LatticeOrientation::columns) {
+    s.x0 = 0.5 * (width - (s.nx - 1) * s.spacing * half_sqrt3);
+    s.y0 = 0.5 * (height - (s.ny - 0.5) * s.spacing);
+  } else {
+    s.x0 = 0.25 * s.spacing;
+    s.y0 = 0.5 * (height - (s.ny - 1) * s.spacing * half_sqrt3);
+  }
   s.stiffness = stiffness;
   s.strength = strength;
   Lattice L = build_lattice(s);

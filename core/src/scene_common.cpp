@@ -9,6 +9,7 @@ namespace hf {
 
 using scene_detail::enum_name;
 
+std::string_view to_string(LatticeOrientation e) { return enum_name(e); }
 std::string_view to_string(DisorderKind e) { return enum_name(e); }
 std::string_view to_string(RelaxationScheme e) { return enum_name(e); }
 std::string_view to_string(BreakingMode e) { return enum_name(e); }

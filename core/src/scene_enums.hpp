@@ -15,6 +15,12 @@ template <class E>
 const EnumTable<E>& enum_table();
 
 template <>
+inline const EnumTable<LatticeOrientation>& enum_table<LatticeOrientation>() {
+  static const EnumTable<LatticeOrientation> t{{LatticeOrientation::rows, "rows"},
+                                               {LatticeOrientation::columns, "columns"}};
+  return t;
+}
+template <>
 inline const EnumTable<DisorderKind>& enum_table<DisorderKind>() {
   static const EnumTable<DisorderKind> t{{DisorderKind::uniform, "uniform"},
                                          {DisorderKind::normal, "normal"},

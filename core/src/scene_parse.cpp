@@ -27,16 +27,20 @@ void check_sweep_fields(const Scene& s, Ctx& c);
 void check_scene(const Scene& s, Ctx& c) {
   const auto& L = s.lattice;
   const real W = L.width, H = L.height, a = lattice_spacing(L);
-  // Lattice: at least two rows, and a size a run can hold in memory.
-  const real rows_real = H / (a * 0.86602540378443864676);
+  // Lattice: at least two rows (or columns, and particles per column), and a size a run
+  // can hold in memory.
+  const bool columns = L.orientation == LatticeOrientation::columns;
+  const real along_y = columns ? H / a : H / (a * 0.86602540378443864676);
+  const real along_x = columns ? W / (a * 0.86602540378443864676) : static_cast<real>(L.nx);
   const bool lattice_ok = !c.refused({"lattice."});
-  if (lattice_ok && !(rows_real >= 1.5))
+  if (lattice_ok && !(along_y >= 1.5))
     c.error_at("lattice.height", "lattice.height",
-               "the box holds fewer than 2 rows of particles at spacing a = width / nx = " +
-                   m_str(a) + "; raise height or nx");
-  else if (lattice_ok && rows_real * L.nx > 5e7)
+               std::string("the box holds fewer than 2 ") +
+                   (columns ? "particles per column" : "rows of particles") +
+                   " at spacing a = width / nx = " + m_str(a) + "; raise height or nx");
+  else if (lattice_ok && along_y * along_x > 5e7)
     c.error_at("lattice.nx", "lattice.nx",
-               "the lattice would have " + format_real(std::round(rows_real) * L.nx) +
+               "the lattice would have " + format_real(std::round(along_y) * std::round(along_x)) +
                    " particles (more than 5e7); lower nx or the aspect ratio height / width");
 
   // Fluid grid: at least 2 x 2 nodes.

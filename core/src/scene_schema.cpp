@@ -209,10 +209,16 @@ const TableSchema<LatticeSection>& lattice_schema() {
       "lattice",
       "The spring lattice (SPEC.md section 2): nx particles per row, spacing a = width / nx,\n"
       "radius a/2, rows a*sqrt(3)/2 apart; springs k = sqrt(3)/2 E l (eq. 1), strength\n"
-      "f_c = sigma_t a l. Always present.",
-      {int_field(&S::nx, "nx", "", "particles per row (>= 2); the paper uses 100", 2, 100000),
+      "f_c = sigma_t a l. orientation = \"columns\" turns the lattice by 90 degrees: columns\n"
+      "a*sqrt(3)/2 apart of round(H / a) particles, same a. Always present.",
+      {int_field(&S::nx, "nx", "", "particles per row (>= 2), a = width / nx; the paper uses 100",
+                 2, 100000),
+       enum_field(&S::orientation, "orientation",
+                  "rows: horizontal rows, bonds at 0 and +-60 deg (the paper's); columns: "
+                  "vertical columns, bonds at 90 and +-30 deg (straight vertical cracks)"),
        real_field(&S::width, "width", "m", "box width W", positive()),
-       real_field(&S::height, "height", "m", "box height H (rows = round(H / (a sqrt(3)/2)))",
+       real_field(&S::height, "height", "m",
+                  "box height H (rows = round(H / (a sqrt(3)/2)); columns: round(H / a) each)",
                   positive()),
        real_field(&S::thickness, "thickness", "m", "out-of-plane thickness l", positive()),
        real_field(&S::depth, "depth", "m",
@@ -416,7 +422,8 @@ const TableSchema<LoadingSection>& loading_schema() {
                   any_finite()),
        real_field(&S::velocity_top, "velocity_top", "m/s", "velocity: outward velocity", any_finite()),
        bool_field(&S::flush_sides, "flush_sides",
-                  "side walls touch every row (rows ending a/2 short get contact radius r + a/2)")}};
+                  "walls touch every row (rows: side walls) or column (columns: top and bottom "
+                  "walls); edge particles a/2 short get contact radius r + a/2")}};
   return t;
 }
 

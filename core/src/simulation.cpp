@@ -83,7 +83,7 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
   validate_scene(scene_);
   const auto& L = scene_.lattice;
   lattice_ = lattice_in_box(static_cast<index_t>(L.nx), L.width, L.height, spring_stiffness(L),
-                            spring_strength(L));
+                            spring_strength(L), L.orientation);
   auto& p = lattice_.particles;
   auto& b = lattice_.bonds;
   box_margin_ = 3 * lattice_spacing(L);
@@ -121,11 +121,25 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
 // row touches the side walls. Only the mechanical radius changes (walls, the stress's contact
 // arm); the fluid radius, the springs and the rest lengths stay. The top and bottom rows are
 // left as they are: a larger radius there would also reach past the top/bottom wall.
+// In the columns lattice the sides are straight and the staggered edges are the bottom and
+// top (odd columns start a/2 higher, even ones end a/2 lower): there each column's end
+// particle that falls short reaches the bottom and top walls instead, the first and last
+// columns left as they are.
 void Simulation::flush_side_contacts() {
   auto& p = lattice_.particles;
   const index_t nx = lattice_.spec.nx, ny = lattice_.spec.ny;
   const Extent e = lattice_extent(p);
   const real eps = 1e-9 * lattice_.spec.spacing;
+  if (lattice_.spec.orientation == LatticeOrientation::columns) {
+    for (index_t i = 1; i + 1 < nx; ++i) {
+      const index_t first = i, last = (ny - 1) * nx + i;
+      const real short_bottom = (p.y[first] - p.radius[first]) - e.ymin;
+      if (short_bottom > eps) p.radius[first] += short_bottom;
+      const real short_top = e.ymax - (p.y[last] + p.radius[last]);
+      if (short_top > eps) p.radius[last] += short_top;
+    }
+    return;
+  }
   for (index_t j = 1; j + 1 < ny; ++j) {
     const index_t first = j * nx, last = j * nx + nx - 1;
     const real short_left = (p.x[first] - p.radius[first]) - e.xmin;

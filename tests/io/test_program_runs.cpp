@@ -77,6 +77,7 @@ struct SceneParams {
   std::int64_t max_iterations = 100000;
   double rate = 60.0;  // [Pa/s]: 5.2 MPa per day-step
   std::string extra;
+  std::string lattice_extra;  // more [lattice] keys
 };
 
 std::string scene_text(const SceneParams& s) {
@@ -84,7 +85,7 @@ std::string scene_text(const SceneParams& s) {
   o << "[scene]\nname = \"tiny-source\"\n"
     << "[lattice]\nnx = 30\nwidth = 300.0\nheight = 300.0\nyoung_modulus = 1e10\n"
     << "tensile_strength = 1e7\ndisorder = \"uniform\"\ndisorder_spread = 0.6\nseed = 3\n"
-    << "[relaxation]\nscheme = \"cg\"\ntolerance = 1e-6\nmax_iterations = " << s.max_iterations
+    << s.lattice_extra << "[relaxation]\nscheme = \"cg\"\ntolerance = 1e-6\nmax_iterations = " << s.max_iterations
     << "\n[breaking]\nmode = \"single\"\n"
     << "[fluid]\nmu = 1e-3\nbeta = 4.5e-10\ngrain_diameter = 2e-6\ngrid_ratio = 2.0\n"
     << "integrator = \"rannacher\"\n"
@@ -269,6 +270,28 @@ TEST(ProgramRun, ResumeFromAMidRunCheckpointIsBitIdentical) {
   r = run_app({"resume", d.string(), "--steps", "30", "--no-images", "--quiet"});
   ASSERT_EQ(r.status, 0) << r.err;
   // The scene text records the 30 steps in both.
+  expect_same_run(ref, d);
+}
+
+// The columns lattice (orientation = "columns") is rebuilt from the checkpoint's scene text:
+// a run stopped at step 20 and resumed to 30 matches an uninterrupted 30-step run.
+TEST(ProgramRun, ResumeOfAColumnsLatticeRunIsBitIdentical) {
+  SceneParams sp;
+  sp.lattice_extra = "orientation = \"columns\"\n";
+  const fs::path ref = temp_root() / "columns_ref", d = temp_root() / "columns_resumed";
+  fs::remove_all(ref);
+  fs::remove_all(d);
+  Result r = run_app({"run", write_scene("columns", sp).string(), "--out", ref.string(),
+                      "--no-images", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(hf::io::read_csv(ref / "events.csv").rows.size(), 5u) << "it should fracture";
+  EXPECT_NE(CheckpointReader(ref / "checkpoint.h5").text("scene").find("orientation = \"columns\""),
+            std::string::npos);
+  r = run_app({"run", write_scene("columns", sp).string(), "--out", d.string(), "--no-images",
+               "--quiet", "--steps", "20"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_app({"resume", d.string(), "--steps", "30", "--no-images", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
   expect_same_run(ref, d);
 }
 

@@ -25,6 +25,7 @@ struct Case {
   real theta;    // lattice rotation [deg]
   bool along_y;  // walls normal to y
   const char* name;
+  LatticeOrientation orientation = LatticeOrientation::rows;  // the lattice before rotation
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // stable ctest names
@@ -37,6 +38,7 @@ TEST_P(UniaxialStress, GivesE2DAndNu2DInTheInterior) {
   UniaxialTest t;
   t.theta_deg = GetParam().theta;
   t.along_y = GetParam().along_y;
+  t.orientation = GetParam().orientation;
   const UniaxialResult u = uniaxial_squeeze(t);
   EXPECT_TRUE(u.relax.converged) << "residual " << u.relax.residual;
   EXPECT_GT(u.interior, 200u);
@@ -50,11 +52,16 @@ TEST_P(UniaxialStress, GivesE2DAndNu2DInTheInterior) {
 }
 
 // Load axis relative to the lattice rows: 90 deg (rows horizontal, walls top/bottom),
-// 30 deg and 90 deg after rotating the lattice (walls left/right on its straight columns).
+// 30 deg and 90 deg after rotating the lattice (walls left/right on its straight columns);
+// and the columns lattice as built (orientation = "columns", bonds at 90 and +-30 deg),
+// squeezed between side walls on its straight columns (load across them), and turned by
+// 30 deg (bonds at 0, 60, 120 deg) between top and bottom walls on its straight lines.
 INSTANTIATE_TEST_SUITE_P(
     Orientations, UniaxialStress,
     ::testing::Values(Case{0, true, "rows0_load90"}, Case{30, false, "rows30_load0"},
-                      Case{90, false, "rows90_load0"}),
+                      Case{90, false, "rows90_load0"},
+                      Case{0, false, "columns0_load0", LatticeOrientation::columns},
+                      Case{30, true, "columns30_load90", LatticeOrientation::columns}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // Isotropy at any angle, also along a bond (0 deg) and at 17 deg: the outer ring of a

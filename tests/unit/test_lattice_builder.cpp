@@ -75,6 +75,79 @@ TEST(LatticeBuilder, CentredInTheBox) {
   EXPECT_GT(e.ymin, 0.0);
 }
 
+// orientation = columns: the paper's lattice turned by 90 degrees, same spacing a = W / nx.
+TEST(LatticeBuilder, ColumnsLatticeIs115ColumnsOf100) {
+  const Lattice L = lattice_in_box(100, 1.0, 1.0, 1, 1e300, LatticeOrientation::columns);
+  EXPECT_EQ(L.spec.nx, 115);
+  EXPECT_EQ(L.spec.ny, 100);
+  EXPECT_EQ(L.particles.size(), 11500);
+  EXPECT_EQ(L.bonds.size(), 115 * 99 + 114 * 199);  // nx(ny-1) + (nx-1)(2ny-1)
+  EXPECT_DOUBLE_EQ(L.spec.spacing, 0.01);
+  const LatticeCounts n = lattice_counts(100, 1.0, 1.0, LatticeOrientation::columns);
+  EXPECT_EQ(n.nx, 115);
+  EXPECT_EQ(n.ny, 100);
+}
+
+TEST(LatticeBuilder, ColumnsInteriorHasSixNeighboursBondsAt90AndPlusMinus30) {
+  const Lattice L = lattice_in_box(40, 2.0, 1.7, 1, 1e300, LatticeOrientation::columns);
+  const auto& p = L.particles;
+  const auto inc = L.bonds.incidence();
+  const real a = L.spec.spacing;
+  for (index_t q = 0; q < p.size(); ++q) {
+    const index_t deg = inc.first[q + 1] - inc.first[q];
+    if (!(p.flags[q] & particle_boundary)) EXPECT_EQ(deg, 6) << q;
+    EXPECT_GE(deg, 2) << q;
+    EXPECT_LE(deg, 6) << q;
+  }
+  int vertical = 0, up = 0, down = 0;
+  for (index_t e = 0; e < L.bonds.size(); ++e) {
+    const index_t i = L.bonds.i[e], j = L.bonds.j[e];
+    EXPECT_LT(i, j);
+    const real dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    EXPECT_NEAR(std::hypot(dx, dy), a, 1e-12 * a) << e;
+    EXPECT_DOUBLE_EQ(L.bonds.rest[e], a);
+    const real deg = std::atan2(dy, dx) * 180 / 3.14159265358979323846;  // (-180, 180]
+    const real mod = std::fmod(deg + 360, 180);                         // [0, 180)
+    if (std::abs(mod - 90) < 1e-9) ++vertical;
+    else if (std::abs(mod - 30) < 1e-9) ++up;
+    else if (std::abs(mod - 150) < 1e-9) ++down;
+    else ADD_FAILURE() << "bond " << e << " at " << deg << " deg";
+  }
+  const index_t nx = L.spec.nx, ny = L.spec.ny;
+  EXPECT_EQ(vertical, nx * (ny - 1));
+  EXPECT_EQ(up + down, (nx - 1) * (2 * ny - 1));
+}
+
+TEST(LatticeBuilder, ReferencePositionsAreTheBuiltOnes) {
+  for (auto o : {LatticeOrientation::rows, LatticeOrientation::columns}) {
+    const Lattice L = lattice_in_box(30, 3.0, 2.0, 1, 1e300, o);
+    for (index_t q = 0; q < L.particles.size(); ++q) {
+      const LatticePosition r = reference_position(L.spec, q);
+      EXPECT_EQ(r.x, L.particles.x[q]) << q;
+      EXPECT_EQ(r.y, L.particles.y[q]) << q;
+    }
+  }
+}
+
+TEST(LatticeBuilder, ColumnsLatticeIsCentredWithStraightSides) {
+  const Lattice L = lattice_in_box(100, 1.0, 1.0, 1, 1e300, LatticeOrientation::columns);
+  const Extent e = lattice_extent(L.particles);
+  const real a = L.spec.spacing;
+  EXPECT_NEAR(e.ymin, -0.25 * a, 1e-14);
+  EXPECT_NEAR(e.ymax, 1.0 + 0.25 * a, 1e-14);
+  EXPECT_NEAR(e.xmin, 1.0 - e.xmax, 1e-14);  // centred horizontally
+  EXPECT_GT(e.xmin, 0.0);
+  // Every particle of the first and last column touches the lattice's x extent; the bottom
+  // and top ends alternate by a/2 (the staggered edges).
+  const index_t nx = L.spec.nx, ny = L.spec.ny;
+  for (index_t j = 0; j < ny; ++j) {
+    EXPECT_NEAR(L.particles.x[j * nx] - 0.5 * a, e.xmin, 1e-14);
+    EXPECT_NEAR(L.particles.x[j * nx + nx - 1] + 0.5 * a, e.xmax, 1e-14);
+  }
+  for (index_t i = 0; i < nx; ++i)
+    EXPECT_NEAR(L.particles.y[i] - 0.5 * a - e.ymin, (i & 1) ? 0.5 * a : 0.0, 1e-14);
+}
+
 TEST(LatticeBuilder, RefusesBadInput) {
   LatticeSpec s;
   s.ny = 10;

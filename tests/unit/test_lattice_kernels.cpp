@@ -203,13 +203,17 @@ TEST(LatticeStress, PrincipalStresses) {
 }
 
 TEST(Colouring, TriangularLatticeGetsThreeValidColours) {
-  const Lattice L = lattice_in_box(100, 1.0, 1.0);
-  const Colouring c = colour_bond_graph(L.bonds, L.particles.size());
-  EXPECT_EQ(c.colours, 3);
-  EXPECT_TRUE(is_valid_colouring(c, L.bonds));
-  EXPECT_EQ(c.first.back(), L.particles.size());
-  for (index_t k = 0; k < c.colours; ++k)
-    for (index_t m = c.first[k] + 1; m < c.first[k + 1]; ++m) EXPECT_LT(c.members[m - 1], c.members[m]);
+  for (auto o : {LatticeOrientation::rows, LatticeOrientation::columns}) {
+    SCOPED_TRACE(o == LatticeOrientation::rows ? "rows" : "columns");
+    const Lattice L = lattice_in_box(100, 1.0, 1.0, 1, 1e300, o);
+    const Colouring c = colour_bond_graph(L.bonds, L.particles.size());
+    EXPECT_EQ(c.colours, 3);
+    EXPECT_TRUE(is_valid_colouring(c, L.bonds));
+    EXPECT_EQ(c.first.back(), L.particles.size());
+    for (index_t k = 0; k < c.colours; ++k)
+      for (index_t m = c.first[k] + 1; m < c.first[k + 1]; ++m)
+        EXPECT_LT(c.members[m - 1], c.members[m]);
+  }
 }
 
 TEST(Colouring, AnyBondListIsColouredValidly) {

@@ -125,6 +125,21 @@ fields = ["stress", "pressure"]
   EXPECT_EQ(hf::to_string(s.loading.mode), "velocity");
   EXPECT_EQ(hf::to_string(hf::PressureOperator::node_k), "node-K");
   EXPECT_EQ(hf::to_string(hf::LoadingMode::pure_shear), "pure-shear");
+  EXPECT_EQ(s.lattice.orientation, hf::LatticeOrientation::rows);  // the default
+}
+
+// [lattice] orientation: "rows" (the default, the paper's) or "columns"; printed and parsed
+// back identically.
+TEST(SceneParse, LatticeOrientationRoundTrips) {
+  const Scene s = hf::parse_scene_string("[lattice]\norientation = \"columns\"\n");
+  EXPECT_EQ(s.lattice.orientation, hf::LatticeOrientation::columns);
+  EXPECT_EQ(hf::to_string(s.lattice.orientation), "columns");
+  const std::string text = hf::scene_to_toml(s);
+  EXPECT_NE(text.find("orientation = \"columns\""), std::string::npos) << text;
+  EXPECT_TRUE(hf::parse_scene_string(text) == s);
+  const Scene d = hf::parse_scene_string("");
+  EXPECT_NE(hf::scene_to_toml(d).find("orientation = \"rows\""), std::string::npos);
+  EXPECT_TRUE(hf::parse_scene_string(hf::scene_to_toml(d)) == d);
 }
 
 TEST(SceneErrors, UnknownKeySuggestsTheNearest) {
@@ -184,6 +199,8 @@ TEST(SceneErrors, UnknownEnumValueListsTheAllowedOnes) {
   expect_one("[relaxation]\nscheme = \"sorr\"\n", 2, 10, "relaxation.scheme",
              "unknown value \"sorr\"; allowed: 'sor' or 'cg'; did you mean 'sor'?");
   expect_one("[loading]\nmode = \"pure_shear\"\n", 2, 8, "loading.mode", "did you mean 'pure-shear'?");
+  expect_one("[lattice]\nnx = 50\norientation = \"column\"\n", 3, 15, "lattice.orientation",
+             "unknown value \"column\"; allowed: 'rows' or 'columns'; did you mean 'columns'?");
   expect_one("[fluid]\nintegrator = \"adi\"\n", 2, 14, "fluid.integrator",
              "allowed: 'pr', 'be' or 'rannacher'");
   expect_one("[output]\nfields = [\"stress\", \"stres\"]\n", 2, 21, "output.fields[1]",

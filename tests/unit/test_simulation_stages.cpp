@@ -86,4 +86,43 @@ TEST(SimulationStages, FlushSidesMakesEveryRowTouchTheSideWalls) {
   }
 }
 
+// In the columns lattice the sides are straight (every column end row touches them) and the
+// staggered edges are the bottom and top: flush_sides makes every interior column's end
+// particles reach the bottom and top walls instead; the first and last columns keep r = a/2.
+TEST(SimulationStages, FlushSidesInTheColumnsLatticeMakesEveryColumnTouchBottomAndTop) {
+  for (bool flush : {false, true}) {
+    SCOPED_TRACE(flush ? "flush" : "staggered");
+    Simulation sim(parse_scene_string(
+        std::string("[lattice]\nnx = 20\nwidth = 200.0\nheight = 200.0\norientation = \"columns\"\n"
+                    "[time]\nsteps = 3\n") +
+            (flush ? "[loading]\nflush_sides = true\n" : ""),
+        "stages.toml"));
+    const auto& p = sim.particles();
+    const Walls w = sim.mechanics().walls();
+    const index_t nx = 23, ny = 20;  // round(200 / (10 sqrt(3)/2)) columns of 200 / 10
+    ASSERT_EQ(nx * ny, p.size());
+    for (index_t j = 0; j < ny; ++j) {  // straight sides: all touch, with or without
+      EXPECT_NEAR(p.x[j * nx] - p.radius[j * nx], w.left, 1e-9) << j;
+      EXPECT_NEAR(p.x[j * nx + nx - 1] + p.radius[j * nx + nx - 1], w.right, 1e-9) << j;
+    }
+    int touching = 0, columns = 0;
+    for (index_t i = 1; i + 1 < nx; ++i) {
+      const index_t first = i, last = (ny - 1) * nx + i;
+      const bool b = std::abs((p.y[first] - p.radius[first]) - w.bottom) < 1e-9;
+      const bool t = std::abs((p.y[last] + p.radius[last]) - w.top) < 1e-9;
+      if (flush) EXPECT_TRUE(b && t) << "column " << i;
+      else EXPECT_NE(b, t) << "column " << i;  // staggered: each column touches one end only
+      touching += b && t;
+      ++columns;
+      EXPECT_DOUBLE_EQ(p.fluid_radius[first], 5.0);
+      EXPECT_DOUBLE_EQ(p.fluid_radius[last], 5.0);
+    }
+    EXPECT_EQ(touching, flush ? columns : 0);
+    for (index_t j = 0; j < ny; ++j) {
+      EXPECT_DOUBLE_EQ(p.radius[j * nx], 5.0);
+      EXPECT_DOUBLE_EQ(p.radius[j * nx + nx - 1], 5.0);
+    }
+  }
+}
+
 }  // namespace

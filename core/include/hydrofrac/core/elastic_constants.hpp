@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hydrofrac/core/bond_store.hpp"
+#include "hydrofrac/core/lattice_orientation.hpp"
 #include "hydrofrac/core/mechanics.hpp"
 #include "hydrofrac/core/particle_store.hpp"
 
@@ -27,10 +28,11 @@ struct LatticeBlock {
   BondStore b;  // incidence built
 };
 
-// Lattice of spacing a [m] and stiffness k [N/m], rotated by theta [rad] about the origin,
-// cut to |x| <= Lx/2, |y| <= Ly/2; particles with fewer than 3 bonds are pruned
-// (repeatedly) so no floppy ends remain. Strengths are infinite.
-LatticeBlock rotated_block(real theta, real Lx, real Ly, real a, real k);
+// Lattice of spacing a [m] and stiffness k [N/m] in the given orientation, rotated by theta
+// [rad] about the origin, cut to |x| <= Lx/2, |y| <= Ly/2; particles with fewer than 3 bonds
+// are pruned (repeatedly) so no floppy ends remain. Strengths are infinite.
+LatticeBlock rotated_block(real theta, real Lx, real Ly, real a, real k,
+                           LatticeOrientation orientation = LatticeOrientation::rows);
 
 // Least-squares fit u = G X + t of the displacements u = (x - X, y - Y) over `sel`:
 // the small strains exx = dux/dX, eyy = duy/dY, exy = (dux/dY + duy/dX) / 2.
@@ -43,6 +45,7 @@ StrainFit fit_strain(const std::vector<real>& X, const std::vector<real>& Y,
 
 struct UniaxialTest {
   real theta_deg = 0;     // lattice rotation [deg]
+  LatticeOrientation orientation = LatticeOrientation::rows;  // the lattice before rotation
   bool along_y = false;   // walls normal to y (else normal to x)
   real k = 2.0;           // spring stiffness [N/m], spacing a = 1 m
   real strain = 1e-4;     // imposed wall strain (compression)

@@ -122,7 +122,7 @@ class Simulation {
 
  private:
   void build_mechanics();
-  void flush_side_contacts();        // loading.flush_sides: every row touches the side walls
+  void flush_side_contacts();        // loading.flush_sides: every row (column) touches the walls
   std::string jacking_note() const;  // why servo walls fail under a strong source
   void build_fluid();
   void extrapolate_coefficients();

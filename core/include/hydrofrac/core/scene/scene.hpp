@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "hydrofrac/core/lattice_orientation.hpp"
 #include "hydrofrac/exec/types.hpp"
 
 namespace hf {
@@ -27,6 +28,7 @@ enum class SourceKind { pressure_rate, volume_rate };
 enum class LoadingMode { none, extension, compression, pure_shear, uniaxial, servo, velocity };
 
 // The spelling used in scene files ("pure-shear", "node-K", "pr", ...).
+std::string_view to_string(LatticeOrientation);
 std::string_view to_string(DisorderKind);
 std::string_view to_string(RelaxationScheme);
 std::string_view to_string(BreakingMode);
@@ -45,7 +47,9 @@ struct SceneInfo {
 
 // [lattice] The spring lattice (SPEC.md section 2).
 struct LatticeSection {
-  index_t nx = 100;                  // particles per row; spacing a = width / nx
+  index_t nx = 100;                  // particles per row (rows); spacing a = width / nx
+  LatticeOrientation orientation = LatticeOrientation::rows;  // rows: bonds at 0, +-60 deg;
+                                     // columns: turned by 90 deg, bonds at 90, +-30 deg
   real width = 1000;                 // box width W [m]
   real height = 1000;                // box height H [m]
   real thickness = 1;                // out-of-plane thickness l [m]
