@@ -508,6 +508,30 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # The pattern is fragile: a +-30 % disorder, a 25 MPa cap or grain 1.6e-6 m each give a
 # straight crack along the lattice's 30-degree line to a top corner, as does extension at
 # 2e-7 per step; seed 3 is vertical (94 deg) and 2.8x at step 700.
+# The columns lattice (issue 5: [lattice] orientation = "columns", bonds at 90 and +-30
+# degrees, so a crack between two columns is straight and vertical), everything else as
+# here, 1000 steps, measured (analyze: crack principal direction, set direction, height x
+# width; 1.5-3.5 min each at --threads 1):
+#   seed 1, batch:  94.7 deg, set 99.4 deg, 745 m x 338 m = 2.2x (a vertical stem left of
+#                   the source, side branches at its foot widen the set)
+#   seed 2, batch:  93.2 deg, set 90.4 deg, 740 m x 269 m = 2.76x (vertical, zig-zagging
+#                   between legs 30 degrees either side of the vertical)
+#   seed 1, single: 97.0 deg, set 117.5 deg, 720 m x 424 m (runs up-left 30 deg off vertical)
+#   seed 1, batch, +-40 % disorder at 6.67 MPa (the weakest spring kept at 4 MPa): one
+#                   branch dead straight and vertical between two columns, another straight
+#                   along the 30-degree lattice line to the right wall (set 33 deg)
+#   seed 1, batch, +-50 % at 8 MPa: set 127 deg (37 deg off vertical)
+#   seed 1, batch, +-30 % at 10 MPa: nothing breaks (the source cap is below the strength)
+#   seed 2, batch, 1500 steps: from ~step 1000 the top, in tension after 1e-4 of extension,
+#                   fails across the box (1131 springs) and the servo top wall stops the run
+# So the turned lattice makes the vertical crack a straight path, but not the only easy
+# one: with only the +-30 degree springs in tension a crack can also run straight along the
+# hexagonal cells' edges at 30 degrees either side of the vertical (all +30 or all -30
+# springs), the columns lattice's version of the rows lattice's 30-degree staircase. The
+# set stays vertical within 15 degrees for both seeds (better than the rows lattice's
+# 11.3 deg and fragile), but its height, capped near 750 m by when the top fails, is less
+# than 3 times its width in both. The built-in scene keeps orientation = "rows" (its 2.95x
+# is the closer); test still disabled.
 
 [scene]
 name = "gravity-extension"
@@ -612,6 +636,15 @@ constexpr std::string_view gravity_compression = R"toml(# gravity-compression: t
 # Only the left set's anisotropy (> 0.5 asked) fails the test; with a 120 MPa cap the
 # left set turns horizontal. Not adopted here: it needs alpha = 0.14 and 5.6 times the
 # hint's strain rate, and was not yet checked for robustness.
+# The columns lattice ([lattice] orientation = "columns", issue 5) in that drained-base
+# trial (seed 1, 350 steps, 2m13s at --threads 1) does not give the V either: 237 springs,
+# a vertical stem from the source to ~200 m, a sill along the base (125 broken vertical
+# springs: horizontal cracks), straight branches rising to the right along the lattice's
+# 30-degree line, and a few breaks under the top wall; left of the source 116 events along
+# 99.8 deg (anisotropy 0.63), right 121 along 12.5 deg (0.71): not mirror images. Its
+# straight lines are at 90 and +-30 degrees, none near the +-30-45 degrees from the
+# vertical of a conjugate pair except the 30-degree ones, which run one way only; the
+# per-axis wall contact suggested for the base was not tried.
 
 [scene]
 name = "gravity-compression"

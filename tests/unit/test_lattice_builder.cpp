@@ -30,8 +30,9 @@ TEST(LatticeBuilder, BenchR1SizesMatchTheirBondCounts) {
   }
 }
 
-TEST(LatticeBuilder, InteriorParticlesHaveSixNeighboursAndAllRestLengthsAreA) {
-  const Lattice L = lattice_in_box(40, 2.0, 1.7);
+// Every interior particle has 6 bonds (2 to 6 on the ring), each bond i < j of rest length a
+// and as long as a in the built lattice.
+void expect_six_neighbours_and_rest_lengths_a(const Lattice& L) {
   const auto& p = L.particles;
   const auto inc = L.bonds.incidence();
   const real a = L.spec.spacing;
@@ -50,6 +51,10 @@ TEST(LatticeBuilder, InteriorParticlesHaveSixNeighboursAndAllRestLengthsAreA) {
   }
 }
 
+TEST(LatticeBuilder, InteriorParticlesHaveSixNeighboursAndAllRestLengthsAreA) {
+  expect_six_neighbours_and_rest_lengths_a(lattice_in_box(40, 2.0, 1.7));
+}
+
 TEST(LatticeBuilder, IncidenceIsConsistentWithBonds) {
   Lattice L = lattice_in_box(13, 1.0, 1.0);
   const auto inc = L.bonds.incidence();
@@ -65,14 +70,20 @@ TEST(LatticeBuilder, IncidenceIsConsistentWithBonds) {
   }
 }
 
+// The staggered direction (x for rows, y for columns) sticks out of the box by a/4 on each
+// side; the other is centred.
 TEST(LatticeBuilder, CentredInTheBox) {
-  const Lattice L = lattice_in_box(100, 1.0, 1.0);
-  const Extent e = lattice_extent(L.particles);
-  const real a = L.spec.spacing;
-  EXPECT_NEAR(e.xmin, -0.25 * a, 1e-14);
-  EXPECT_NEAR(e.xmax, 1.0 + 0.25 * a, 1e-14);
-  EXPECT_NEAR(e.ymin, 1.0 - e.ymax, 1e-14);  // centred vertically
-  EXPECT_GT(e.ymin, 0.0);
+  for (auto o : {LatticeOrientation::rows, LatticeOrientation::columns}) {
+    const bool columns = o == LatticeOrientation::columns;
+    const Lattice L = lattice_in_box(100, 1.0, 1.0, 1, 1e300, o);
+    const Extent e = lattice_extent(L.particles);
+    const real a = L.spec.spacing;
+    EXPECT_NEAR(columns ? e.ymin : e.xmin, -0.25 * a, 1e-14);
+    EXPECT_NEAR(columns ? e.ymax : e.xmax, 1.0 + 0.25 * a, 1e-14);
+    const real lo = columns ? e.xmin : e.ymin, hi = columns ? e.xmax : e.ymax;
+    EXPECT_NEAR(lo, 1.0 - hi, 1e-14);
+    EXPECT_GT(lo, 0.0);
+  }
 }
 
 // orientation = columns: the paper's lattice turned by 90 degrees, same spacing a = W / nx.
@@ -90,24 +101,13 @@ TEST(LatticeBuilder, ColumnsLatticeIs115ColumnsOf100) {
 
 TEST(LatticeBuilder, ColumnsInteriorHasSixNeighboursBondsAt90AndPlusMinus30) {
   const Lattice L = lattice_in_box(40, 2.0, 1.7, 1, 1e300, LatticeOrientation::columns);
+  expect_six_neighbours_and_rest_lengths_a(L);
   const auto& p = L.particles;
-  const auto inc = L.bonds.incidence();
-  const real a = L.spec.spacing;
-  for (index_t q = 0; q < p.size(); ++q) {
-    const index_t deg = inc.first[q + 1] - inc.first[q];
-    if (!(p.flags[q] & particle_boundary)) EXPECT_EQ(deg, 6) << q;
-    EXPECT_GE(deg, 2) << q;
-    EXPECT_LE(deg, 6) << q;
-  }
   int vertical = 0, up = 0, down = 0;
   for (index_t e = 0; e < L.bonds.size(); ++e) {
     const index_t i = L.bonds.i[e], j = L.bonds.j[e];
-    EXPECT_LT(i, j);
-    const real dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    EXPECT_NEAR(std::hypot(dx, dy), a, 1e-12 * a) << e;
-    EXPECT_DOUBLE_EQ(L.bonds.rest[e], a);
-    const real deg = std::atan2(dy, dx) * 180 / 3.14159265358979323846;  // (-180, 180]
-    const real mod = std::fmod(deg + 360, 180);                         // [0, 180)
+    const real deg = std::atan2(p.y[j] - p.y[i], p.x[j] - p.x[i]) * 180 / 3.14159265358979323846;
+    const real mod = std::fmod(deg + 360, 180);  // [0, 180)
     if (std::abs(mod - 90) < 1e-9) ++vertical;
     else if (std::abs(mod - 30) < 1e-9) ++up;
     else if (std::abs(mod - 150) < 1e-9) ++down;
@@ -129,14 +129,10 @@ TEST(LatticeBuilder, ReferencePositionsAreTheBuiltOnes) {
   }
 }
 
-TEST(LatticeBuilder, ColumnsLatticeIsCentredWithStraightSides) {
+TEST(LatticeBuilder, ColumnsLatticeHasStraightSidesAndStaggeredEnds) {
   const Lattice L = lattice_in_box(100, 1.0, 1.0, 1, 1e300, LatticeOrientation::columns);
   const Extent e = lattice_extent(L.particles);
   const real a = L.spec.spacing;
-  EXPECT_NEAR(e.ymin, -0.25 * a, 1e-14);
-  EXPECT_NEAR(e.ymax, 1.0 + 0.25 * a, 1e-14);
-  EXPECT_NEAR(e.xmin, 1.0 - e.xmax, 1e-14);  // centred horizontally
-  EXPECT_GT(e.xmin, 0.0);
   // Every particle of the first and last column touches the lattice's x extent; the bottom
   // and top ends alternate by a/2 (the staggered edges).
   const index_t nx = L.spec.nx, ny = L.spec.ny;
