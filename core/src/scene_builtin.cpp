@@ -524,14 +524,21 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 #   seed 1, batch, +-30 % at 10 MPa: nothing breaks (the source cap is below the strength)
 #   seed 2, batch, 1500 steps: from ~step 1000 the top, in tension after 1e-4 of extension,
 #                   fails across the box (1131 springs) and the servo top wall stops the run
+#   seed 1, batch, depth 1000 m: set 111.9 deg, 515 m x 260 m (rises slower, up-left)
+#   source capped at 34 MPa (no jacking in the columns lattice by step 1000; the rows
+#   lattice jacks at step 430 with it), batch:
+#     seed 2:       95.4 deg, set 92.1 deg, 745 m x 199 m = 3.74x: passes the test
+#     seed 1:       83.8 deg, set 40.8 deg, 555 m x 580 m (along the 30-degree line, right)
+#     seed 3:       83.3 deg, set 70.1 deg, 750 m x 338 m = 2.2x
 # So the turned lattice makes the vertical crack a straight path, but not the only easy
 # one: with only the +-30 degree springs in tension a crack can also run straight along the
 # hexagonal cells' edges at 30 degrees either side of the vertical (all +30 or all -30
 # springs), the columns lattice's version of the rows lattice's 30-degree staircase. The
-# set stays vertical within 15 degrees for both seeds (better than the rows lattice's
-# 11.3 deg and fragile), but its height, capped near 750 m by when the top fails, is less
-# than 3 times its width in both. The built-in scene keeps orientation = "rows" (its 2.95x
-# is the closer); test still disabled.
+# set stays vertical within 15 degrees for seeds 1 and 2 at 30 MPa (better than the rows
+# lattice's 11.3 deg and fragile), but its height, capped near 750 m by when the top fails,
+# is less than 3 times its width in both; at 34 MPa one seed of three passes. Not robust, so
+# the built-in scene keeps orientation = "rows" (its 2.95x is the closer) and the test
+# stays disabled.
 
 [scene]
 name = "gravity-extension"

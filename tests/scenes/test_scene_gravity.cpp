@@ -14,7 +14,9 @@ using namespace gscene;
 
 // DISABLED: not yet met. Measured at step 1000 (batch breaking, the source capped below the
 // jacking limit, every row touching the side walls): 11.3 deg from vertical, 2.95x taller
-// than wide (3x asked), and fragile to small parameter changes. See the scene text.
+// than wide (3x asked), and fragile to small parameter changes. The columns lattice
+// ([lattice] orientation = "columns") keeps it vertical within 15 deg on seeds 1 and 2 but
+// not 3x either (2.2x, 2.76x); with a 34 MPa source one seed of three passes. See the scene.
 TEST(SceneGravity, DISABLED_ExtensionGrowsOneVerticalFractureFromTheBottomSource) {
   const auto dir = run_scene("gravity-extension", "gravity_extension", "--no-images");
   const std::string j = analyze(dir);
