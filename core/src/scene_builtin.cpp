@@ -530,13 +530,15 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 #     seed 2:       95.4 deg, set 92.1 deg, 745 m x 199 m = 3.74x: passes the test
 #     seed 1:       83.8 deg, set 40.8 deg, 555 m x 580 m (along the 30-degree line, right)
 #     seed 3:       83.3 deg, set 70.1 deg, 750 m x 338 m = 2.2x
+#     seed 4:       95.3 deg, set 101.4 deg, 775 m x 234 m = 3.31x: passes
+#     seed 5:       94.6 deg, set 115.2 deg, 790 m x 416 m = 1.9x
 # So the turned lattice makes the vertical crack a straight path, but not the only easy
 # one: with only the +-30 degree springs in tension a crack can also run straight along the
 # hexagonal cells' edges at 30 degrees either side of the vertical (all +30 or all -30
 # springs), the columns lattice's version of the rows lattice's 30-degree staircase. The
 # set stays vertical within 15 degrees for seeds 1 and 2 at 30 MPa (better than the rows
 # lattice's 11.3 deg and fragile), but its height, capped near 750 m by when the top fails,
-# is less than 3 times its width in both; at 34 MPa one seed of three passes. Not robust, so
+# is less than 3 times its width in both; at 34 MPa two seeds of five pass. Not robust, so
 # the built-in scene keeps orientation = "rows" (its 2.95x is the closer) and the test
 # stays disabled.
 

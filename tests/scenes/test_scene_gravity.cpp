@@ -16,7 +16,7 @@ using namespace gscene;
 // jacking limit, every row touching the side walls): 11.3 deg from vertical, 2.95x taller
 // than wide (3x asked), and fragile to small parameter changes. The columns lattice
 // ([lattice] orientation = "columns") keeps it vertical within 15 deg on seeds 1 and 2 but
-// not 3x either (2.2x, 2.76x); with a 34 MPa source one seed of three passes. See the scene.
+// not 3x either (2.2x, 2.76x); with a 34 MPa source two seeds of five pass. See the scene.
 TEST(SceneGravity, DISABLED_ExtensionGrowsOneVerticalFractureFromTheBottomSource) {
   const auto dir = run_scene("gravity-extension", "gravity_extension", "--no-images");
   const std::string j = analyze(dir);
