@@ -21,6 +21,16 @@ namespace hf {
 
 namespace detail {
 
+// One row of the forward elimination (both orders): the eliminated upper diagonal c and
+// right-hand side d of a row from its lower, diagonal, upper and rhs entries and the row
+// before's c and d (0 and 0 for the first row, which gives 1/diag exactly).
+template <class T>
+inline void thomas_eliminate(T l, T di, T up, T r, T cp, T dp, T& c, T& d) {
+  const T inv = T(1) / (di - l * cp);
+  c = up * inv;
+  d = (r - l * dp) * inv;
+}
+
 // Separate lines: W in lockstep. scratch: eliminated upper diagonal c[k*W + w], then
 // eliminated rhs d[(length + k)*W + w] (kept out of the strided arrays, which are then read
 // once and written once).
@@ -31,9 +41,7 @@ inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t ls, std::ptr
   T* __restrict dd = scratch + static_cast<std::ptrdiff_t>(length) * W;
   for (index_t w = 0; w < nw; ++w) {
     const std::ptrdiff_t o = w * ls;
-    const T inv = T(1) / di[o];
-    scratch[w] = up[o] * inv;
-    dd[w] = r[o] * inv;
+    thomas_eliminate(T(0), di[o], up[o], r[o], T(0), T(0), scratch[w], dd[w]);
   }
   for (index_t k = 1; k < length; ++k) {
     const std::ptrdiff_t ok = k * es;
@@ -42,11 +50,8 @@ inline void thomas_group(index_t nw, index_t length, std::ptrdiff_t ls, std::ptr
     T* __restrict d = dd + static_cast<std::ptrdiff_t>(k) * W;
     const T* __restrict dp = dd + static_cast<std::ptrdiff_t>(k - 1) * W;
     for (index_t w = 0; w < nw; ++w) {
-      const std::ptrdiff_t o = w * ls;
-      const T l = lo[o + ok];
-      const T inv = T(1) / (di[o + ok] - l * cp[w]);
-      c[w] = up[o + ok] * inv;
-      d[w] = (r[o + ok] - l * dp[w]) * inv;
+      const std::ptrdiff_t o = w * ls + ok;
+      thomas_eliminate(lo[o], di[o], up[o], r[o], cp[w], dp[w], c[w], d[w]);
     }
   }
   {
@@ -74,11 +79,7 @@ inline void thomas_rows(index_t nw, index_t length, std::ptrdiff_t es, const T* 
                         const T* __restrict di, const T* __restrict up, T* __restrict r,
                         T* __restrict c) {
 #pragma omp simd
-  for (index_t w = 0; w < nw; ++w) {
-    const T inv = T(1) / di[w];
-    c[w] = up[w] * inv;
-    r[w] = r[w] * inv;
-  }
+  for (index_t w = 0; w < nw; ++w) thomas_eliminate(T(0), di[w], up[w], r[w], T(0), T(0), c[w], r[w]);
   for (index_t k = 1; k < length; ++k) {
     const std::ptrdiff_t ok = k * es;
     T* __restrict ck = c + static_cast<std::ptrdiff_t>(k) * nw;
@@ -89,12 +90,8 @@ inline void thomas_rows(index_t nw, index_t length, std::ptrdiff_t es, const T* 
     T* __restrict rk = r + ok;
     const T* __restrict rp = r + ok - es;
 #pragma omp simd
-    for (index_t w = 0; w < nw; ++w) {
-      const T l = lk[w];
-      const T inv = T(1) / (dk[w] - l * cp[w]);
-      ck[w] = uk[w] * inv;
-      rk[w] = (rk[w] - l * rp[w]) * inv;
-    }
+    for (index_t w = 0; w < nw; ++w)
+      thomas_eliminate(lk[w], dk[w], uk[w], rk[w], cp[w], rp[w], ck[w], rk[w]);
   }
   for (index_t k = length - 2; k >= 0; --k) {
     const T* __restrict ck = c + static_cast<std::ptrdiff_t>(k) * nw;
