@@ -261,6 +261,22 @@ inline AdiEntries<T> adi_entries(const AdiSweepT<T>& s, std::ptrdiff_t n, T held
   return {rh, ae, aw};
 }
 
+// One row of the elimination (both orders): from the row's entries and the row before's
+// e/pivot gp_prev and eliminated rhs dp (First: no row before, e = 1, r = rh), the row's
+// eliminated upper diagonal c, e/pivot gp and eliminated rhs d.
+template <bool First, class T>
+inline void adi_eliminate(const AdiEntries<T>& a, T gp_prev, T dp, T& c, T& gp, T& d) {
+  T e = T(1), r = a.rh;
+  if constexpr (!First) {
+    e = T(1) + a.aw * gp_prev;
+    r = a.rh + a.aw * dp;
+  }
+  const T inv = T(1) / (e + a.ae);
+  c = a.ae * inv;
+  gp = e * inv;
+  d = r * inv;
+}
+
 // Calls f(k, first_tag, last_tag) for k = 0 .. len-1 with compile-time end flags.
 template <class F>
 inline void for_line_rows(index_t len, F&& f) {
@@ -294,20 +310,12 @@ inline void adi_rows_adjacent(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
     const std::ptrdiff_t bk = static_cast<std::ptrdiff_t>(l0) + k * es;
     T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * nw;
     T* __restrict d = s.p_out + bk;
-    const T* __restrict dprev = first ? d : d - es;
+    const T* __restrict dprev = first ? d : d - es;  // (not read on the first row)
     T* __restrict gp = gp_;
 #pragma omp simd
     for (index_t w = 0; w < nw; ++w) {
       const AdiEntries<T> a = adi_entries<first, last, Edge>(s, bk + w, d[w], m, 1, wofs, sofs, nk);
-      T e = T(1), r = a.rh;
-      if constexpr (!first) {
-        e = T(1) + a.aw * gp[w];
-        r = a.rh + a.aw * dprev[w];
-      }
-      const T inv = T(1) / (e + a.ae);
-      c[w] = a.ae * inv;
-      gp[w] = e * inv;
-      d[w] = r * inv;
+      adi_eliminate<first>(a, first ? T(0) : gp[w], first ? T(0) : dprev[w], c[w], gp[w], d[w]);
     }
   });
   // Back substitution; the last row's eliminated rhs is already its solution.
@@ -356,11 +364,7 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
     }
     one(0, yes{}, no{});
 #pragma omp simd
-    for (index_t k = 1; k < len - 1; ++k) {
-      const std::ptrdiff_t n = base + k * es;
-      const AdiEntries<T> a = adi_entries<false, false, Edge>(s, n, held[n], m, ls, wofs, sofs, nk);
-      rh[k] = a.rh; ae[k] = a.ae; aw[k] = a.aw;
-    }
+    for (index_t k = 1; k < len - 1; ++k) one(k, no{}, no{});
     one(len - 1, no{}, yes{});
   }
   // Elimination, the W lines in lockstep.
@@ -368,22 +372,15 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
   for (index_t w = 0; w < nw; ++w) {
     T* __restrict rh = cw + 3 * w * L;
     T* __restrict ae = rh + L;
-    const T inv = T(1) / (T(1) + ae[0]);
-    ae[0] = ae[0] * inv;
-    gp[w] = T(1) * inv;
-    rh[0] = rh[0] * inv;
+    adi_eliminate<true>(AdiEntries<T>{rh[0], ae[0], T(0)}, T(0), T(0), ae[0], gp[w], rh[0]);
   }
   for (index_t k = 1; k < len; ++k) {
     for (index_t w = 0; w < nw; ++w) {
       T* __restrict rh = cw + 3 * w * L;
       T* __restrict ae = rh + L;
       const T* __restrict aw = ae + L;
-      const T e = T(1) + aw[k] * gp[w];
-      const T r = rh[k] + aw[k] * rh[k - 1];
-      const T inv = T(1) / (e + ae[k]);
-      ae[k] = ae[k] * inv;
-      gp[w] = e * inv;
-      rh[k] = r * inv;
+      adi_eliminate<false>(AdiEntries<T>{rh[k], ae[k], aw[k]}, gp[w], rh[k - 1], ae[k], gp[w],
+                           rh[k]);
     }
   }
   // Back substitution; each solution value is stored once.
