@@ -19,10 +19,7 @@ GridCoupling::GridCoupling(index_t n_particles, const PressureGrid& grid,
     throw std::invalid_argument("coupling: min_porosity must be in (0, 1)");
   if (n_particles < 0) throw std::invalid_argument("coupling: negative particle count");
   const auto n = static_cast<std::size_t>(n_particles);
-  const auto cells = static_cast<std::size_t>(grid.nx() - 1) * (grid.ny() - 1);
-  cell_.assign(n, 0);
-  sorted_.assign(n, 0);
-  first_.assign(cells + 1, 0);
+  by_row_.assign(n, 0);
   gx_.assign(static_cast<std::size_t>(grid.size()), 0.0);
   gy_.assign(static_cast<std::size_t>(grid.size()), 0.0);
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -240,9 +241,9 @@ TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
   }
 }
 
-// The binning equals a plain stable sort by cell (ascending particle index within a cell),
-// on scrambled particles and on every space and thread count.
-TEST(Coupling, BinsAreAStableSortByCellOnEveryThreadCount) {
+// The binning equals a plain stable sort by cell row (ascending particle index within a
+// row), on scrambled particles and on every space, thread count and chunk count.
+TEST(Coupling, BinsAreAStableSortByCellRowOnEveryThreadCount) {
   Lattice L = lattice_in_box(150, 1.0, 1.0);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<real> u(-0.1, 1.1);  // far moves, some outside the grid
@@ -253,26 +254,134 @@ TEST(Coupling, BinsAreAStableSortByCellOnEveryThreadCount) {
   PressureGrid g = build_grid(1.0, 1.0, L.spec.spacing, 2.0);
   const ParticleView p = L.particles.view();
   const GridView gv = g.view();
-  const index_t n = p.n, cells = (gv.nx - 1) * (gv.ny - 1);
-  std::vector<index_t> cell(n), want(n);
+  const index_t n = p.n, rows = gv.ny - 1;
+  std::vector<index_t> row(n), want(n);
   for (index_t q = 0; q < n; ++q) {
-    const auto c = cell_position(p.x[q], p.y[q], gv.nx, gv.ny, gv.dx, gv.x0, gv.y0);
-    cell[q] = c.cj * (gv.nx - 1) + c.ci;
+    row[q] = cell_position(p.x[q], p.y[q], gv.nx, gv.ny, gv.dx, gv.x0, gv.y0).cj;
     want[q] = q;
   }
-  std::stable_sort(want.begin(), want.end(), [&](index_t a, index_t b) { return cell[a] < cell[b]; });
-  auto bin = [&](auto space, int threads) {
+  std::stable_sort(want.begin(), want.end(), [&](index_t a, index_t b) { return row[a] < row[b]; });
+  auto bin = [&](auto space, int threads, index_t chunks) {
     ThreadCountGuard guard(threads);
-    std::vector<index_t> scratch(n), first(cells + 1), sorted(n);
-    bin_particles(space, p, gv, CellBinsView{scratch.data(), first.data(), sorted.data(), n, cells});
-    for (index_t c = 0; c < cells; ++c)
-      for (index_t k = first[c]; k < first[c + 1]; ++k) EXPECT_EQ(cell[sorted[k]], c) << k;
-    EXPECT_EQ(first[cells], n);
-    return sorted;
+    std::vector<index_t> by_row(n), row_counts(bin_row_counts_size(gv.ny, chunks));
+    const CellBinsView bins{by_row.data(), row_counts.data(), n, rows, chunks};
+    bin_particles(space, p, gv, bins);
+    for (index_t cj = 0; cj < rows; ++cj)
+      for (index_t k = cell_row_begin(bins, cj); k < cell_row_end(bins, cj); ++k)
+        EXPECT_EQ(row[by_row[k]], cj) << k;
+    EXPECT_EQ(cell_row_end(bins, rows - 1), n);
+    return by_row;
   };
-  EXPECT_EQ(bin(Serial{}, 1), want);
-  EXPECT_EQ(bin(eager(), 1), want);
-  EXPECT_EQ(bin(eager(), 2), want);
+  for (index_t chunks : {1, 2, 3, 8}) {
+    EXPECT_EQ(bin(Serial{}, 1, chunks), want) << chunks;
+    EXPECT_EQ(bin(eager(), 1, chunks), want) << chunks;
+    EXPECT_EQ(bin(eager(), 2, chunks), want) << chunks;
+  }
+}
+
+// The row-packed deposit sums exactly what a plain per-node gather sums, in the same order,
+// for every field, on a disordered lattice that overhangs the grid (clamped
+// particles), with solid velocity and a permeability factor, for several slot counts.
+TEST(Coupling, DepositEqualsAPlainNodeGather) {
+  Lattice L = lattice_in_box(120, 1.0, 1.0);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<real> d(0.0, 0.3 * L.spec.spacing);
+  for (index_t q = 0; q < L.particles.size(); ++q) {
+    L.particles.x_prev[q] = L.particles.x[q];
+    L.particles.y_prev[q] = L.particles.y[q];
+    L.particles.x[q] += d(rng);
+    L.particles.y[q] += d(rng);
+    L.particles.fluid_radius[q] *= 1.0 + 0.1 * std::sin(0.3 * q);
+  }
+  PressureGrid g = build_grid(1.0, 1.0, L.spec.spacing, 2.0);
+  const ParticleView p = L.particles.view();
+  const index_t n = p.n, nx = g.nx(), ny = g.ny(), cells = (nx - 1) * (ny - 1);
+  std::vector<index_t> by_row(n), row_counts(ny - 1);
+  const CellBinsView bins{by_row.data(), row_counts.data(), n, ny - 1, 1};
+  bin_particles(Serial{}, p, g.view(), bins);
+  // The reference's own bins: a plain stable sort by cell.
+  const GridView gv = g.view();
+  std::vector<index_t> cell(n), sorted(n), first(cells + 1, 0);
+  for (index_t q = 0; q < n; ++q) {
+    const auto c = cell_position(p.x[q], p.y[q], nx, ny, gv.dx, gv.x0, gv.y0);
+    cell[q] = c.cj * (nx - 1) + c.ci;
+    sorted[q] = q;
+    ++first[cell[q] + 1];
+  }
+  std::stable_sort(sorted.begin(), sorted.end(), [&](index_t a, index_t b) { return cell[a] < cell[b]; });
+  for (index_t c = 0; c < cells; ++c) first[c + 1] += first[c];
+  std::vector<real> factor(g.size());
+  for (index_t o = 0; o < g.size(); ++o) factor[o] = 1.0 + 0.5 * std::cos(0.1 * o);
+  DepositParams<real> prm;
+  prm.dt = 0.5;
+  prm.permeability_factor = factor.data();
+
+  // Reference: for every node, its up-to-four cells (cj, then ci, ascending), every particle
+  // by index, tent coordinates recomputed per visit.
+  std::vector<real> want_sf(g.size()), want_n(g.size()), want_vx(g.size()), want_vy(g.size());
+  std::vector<real> scale_vx(g.size()), scale_vy(g.size());  // the same sums of |terms|
+  for (index_t j = 0; j < ny; ++j)
+    for (index_t i = 0; i < nx; ++i) {
+      real area = 0, count = 0, mx = 0, my = 0, ax = 0, ay = 0;
+      for (index_t cj = std::max<index_t>(j - 1, 0); cj <= std::min<index_t>(j, ny - 2); ++cj)
+        for (index_t ci = std::max<index_t>(i - 1, 0); ci <= std::min<index_t>(i, nx - 2); ++ci) {
+          const index_t c = cj * (nx - 1) + ci;
+          for (index_t k = first[c]; k < first[c + 1]; ++k) {
+            const index_t q = sorted[k];
+            const auto cp = cell_position(p.x[q], p.y[q], nx, ny, gv.dx, gv.x0, gv.y0);
+            const real w = tent_weight(cp.fx, cp.fy, i - ci, j - cj);
+            const real rf = p.fluid_radius[q];
+            area += w * real(3.14159265358979323846) * rf * rf;
+            count += w;
+            mx += w * (p.x[q] - p.x_prev[q]);
+            my += w * (p.y[q] - p.y_prev[q]);
+            ax += std::abs(w * (p.x[q] - p.x_prev[q]));
+            ay += std::abs(w * (p.y[q] - p.y_prev[q]));
+          }
+        }
+      const index_t o = j * nx + i;
+      const real inv_area = 1 / node_control_area(i, j, nx, ny, gv.dx);
+      const real rho = std::min(prm.area_factor * area * inv_area, 1 - prm.min_porosity);
+      want_sf[o] = rho;
+      want_n[o] = count * inv_area;
+      want_vx[o] = count > 0 ? mx * (1 / prm.dt) / count : 0;
+      want_vy[o] = count > 0 ? my * (1 / prm.dt) / count : 0;
+      scale_vx[o] = count > 0 ? ax / prm.dt / count : 0;
+      scale_vy[o] = count > 0 ? ay / prm.dt / count : 0;
+    }
+  // Same sums in the same order; GCC may contract a * b + c into an fma differently in the
+  // two loops (-ffp-contract=fast), so allow 4 ulps (a change of order or a lost term moves
+  // the sums by far more: one particle is ~1e-2 of a node's sum).
+  // The velocity sums cancel, so their rounding is measured against the sum of |terms|.
+  auto near = [](real a, real b, real scale) {
+    return std::abs(a - b) <= 4 * std::numeric_limits<real>::epsilon() * scale;
+  };
+  auto close = [&](real a, real b) { return near(a, b, std::abs(b)); };
+  // And the bands' split changes no bit: every slot and thread count equals one slot.
+  std::vector<real> first_vsx;
+  for (int threads : {1, 2})
+    for (index_t slots : {1, 2, 3, 7}) {
+      ThreadCountGuard guard(threads);
+      std::fill(g.solid_fraction.begin(), g.solid_fraction.end(), -1.0);
+      std::vector<real> values(deposit_values_size(bins, slots));
+      std::vector<index_t> offsets(deposit_offsets_size(nx, slots));
+      deposit_particles(eager(), p, g.view(), bins, prm,
+                        DepositScratch<real>{values.data(), offsets.data()}, slots);
+      if (first_vsx.empty()) first_vsx = g.vsx;
+      for (index_t o = 0; o < g.size(); ++o)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(g.vsx[o]), std::bit_cast<std::uint64_t>(first_vsx[o]))
+            << o << " slots " << slots << " threads " << threads;
+      for (index_t o = 0; o < g.size(); ++o) {
+        ASSERT_PRED2(close, g.solid_fraction[o], want_sf[o]) << o << " slots " << slots;
+        ASSERT_EQ(g.porosity[o], 1 - g.solid_fraction[o]) << o;
+        // K amplifies rho's last-ulp difference ((1 - rho)^3 / rho^2): check it from rho.
+        ASSERT_PRED2(close, g.permeability[o],
+                     kozeny_carman(g.solid_fraction[o], prm.grain_diameter, prm.cutoff) * factor[o]);
+        ASSERT_PRED2(close, g.number_density[o], want_n[o]) << o;
+        ASSERT_PRED3(near, g.vsx[o], want_vx[o], scale_vx[o]) << o;
+        ASSERT_PRED3(near, g.vsy[o], want_vy[o], scale_vy[o]) << o;
+      }
+    }
 }
 
 }  // namespace

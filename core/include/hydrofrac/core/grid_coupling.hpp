@@ -1,6 +1,7 @@
 // Owner of the particle <-> grid coupling scratch (cell bins, pressure gradient) and the
 // host-side entry points of the coupling kernels (kernels/coupling.hpp).
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "hydrofrac/core/particle_store.hpp"
@@ -32,19 +33,25 @@ class GridCoupling {
 
  private:
   DepositParams<real> params_;
-  std::vector<index_t> cell_, first_, sorted_;
+  std::vector<index_t> by_row_, row_counts_, deposit_offsets_;
   std::vector<real> gx_, gy_, perm_factor_;
+  std::vector<real> deposit_values_;  // packed cell rows; grows when a row fills up
 };
 
 template <class Space>
 void GridCoupling::deposit(Space s, ParticleStore& p, PressureGrid& g, real dt) {
-  CellBinsView bins{cell_.data(), first_.data(), sorted_.data(), p.size(),
-                    static_cast<index_t>(first_.size() - 1)};
+  const index_t slots = std::max(1, thread_count());
+  row_counts_.resize(static_cast<std::size_t>(bin_row_counts_size(g.ny(), slots)));
+  const CellBinsView bins{by_row_.data(), row_counts_.data(), p.size(), g.ny() - 1, slots};
   bin_particles(s, p.view(), g.view(), bins);
   DepositParams<real> prm = params_;
   prm.dt = dt;
   prm.permeability_factor = perm_factor_.empty() ? nullptr : perm_factor_.data();
-  deposit_particles(s, p.view(), g.view(), bins, prm);
+  const auto values = static_cast<std::size_t>(deposit_values_size(bins, slots));
+  if (deposit_values_.size() < values) deposit_values_.resize(values + values / 8);
+  deposit_offsets_.resize(static_cast<std::size_t>(deposit_offsets_size(g.nx(), slots)));
+  deposit_particles(s, p.view(), g.view(), bins, prm,
+                    DepositScratch<real>{deposit_values_.data(), deposit_offsets_.data()}, slots);
 }
 
 template <class Space>
