@@ -24,10 +24,10 @@
 //     are the other colours' and assumed to hit cache).
 //   cg iteration, per particle: 2 line moves (2 x 48 B: x, y, dx, dy read, x, y written) +
 //     2 two-pass force evaluations with max |F| and F . d (2 x (231 + dx, dy 16 + flags 1)) +
-//     preconditioner (fx, fy, old z, flags, x, y, radius 57 B + first 4 + 6 x bond 4 +
-//     3 bonds x (i 4 + j 4 + k 8 + broken 1) + new z written 16 = 152 B) + direction update
-//     (z 16 + d read and written 32 + fx, fy 16 + flags 1 = 65 B)             -> 809 B.
-//   cg iteration on the stencil path: the two force evaluations at 124 B each    -> 561 B.
+//     preconditioner (fx, fy, old z, flags, x, y, radius 57 B + the springs' diagonal 8 B,
+//     spring_diagonal's once per relaxation + new z written 16 = 81 B) + direction update
+//     (z 16 + d read and written 32 + fx, fy 16 + flags 1 = 65 B)             -> 738 B.
+//   cg iteration on the stencil path: the two force evaluations at 124 B each    -> 490 B.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -177,9 +177,10 @@ void cg_iteration_bench(benchmark::State& state, bool stencil) {
   const LatticeBench l(state);
   const auto& [threads, scope, r, p, b, inc] = l;
   const Threads sp{};
-  std::vector<real> zx(p.n), zy(p.n), dx(p.n), dy(p.n), scale(b.n);
+  std::vector<real> zx(p.n), zy(p.n), dx(p.n), dy(p.n), scale(b.n), diag(p.n);
   lattice_forces(sp, p, b, inc, Walls{}, BodyForce{});
-  precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data());
+  spring_diagonal(sp, b, inc, diag.data());  // once per relaxation in relax_cg
+  precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data(), diag.data());
   update_direction(sp, p, zx.data(), zy.data(), 0.0, dx.data(), dy.data());
   real sign = 1;
   for (auto _ : state) {
@@ -196,13 +197,14 @@ void cg_iteration_bench(benchmark::State& state, bool stencil) {
       }
       acc += m.max + m.dot;
     }
-    const PreconditionDots<real> pd = precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data());
+    const PreconditionDots<real> pd =
+        precondition(sp, p, b, inc, Walls{}, 1e-12, zx.data(), zy.data(), diag.data());
     acc += pd.new_z + pd.old_z;
     acc += update_direction(sp, p, zx.data(), zy.data(), 0.5, dx.data(), dy.data()).dot;
     sign = -sign;
     benchmark::DoNotOptimize(acc);
   }
-  hfbench::report_bandwidth(state, p.n, stencil ? 561.0 : 809.0, probe_size(p.n), threads);
+  hfbench::report_bandwidth(state, p.n, stencil ? 490.0 : 738.0, probe_size(p.n), threads);
 }
 void BM_cg_iteration(benchmark::State& state) { cg_iteration_bench(state, false); }
 void BM_cg_iteration_stencil(benchmark::State& state) { cg_iteration_bench(state, true); }

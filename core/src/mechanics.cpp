@@ -301,7 +301,8 @@ RelaxParams Mechanics::relax_params() const {
 }
 
 RelaxScratch Mechanics::relax_scratch() {
-  return {zx_.data(), zy_.data(), dx_.data(), dy_.data(), bond_scratch_.data()};
+  return {zx_.data(), zy_.data(), dx_.data(), dy_.data(), bond_scratch_.data(),
+          spring_diag_.data()};
 }
 
 // Block of the sor sweep's colour wavefront (relax.hpp sor_sweep): the few blocks in flight
@@ -343,6 +344,7 @@ RelaxReport Mechanics::relax_sor() {
 }
 
 RelaxReport Mechanics::relax_cg() {
+  spring_diag_.resize(p_->size());  // cg's alone: a sor run never allocates it
   return to_report(hf::relax_cg(space(), p_->view(), b_->view(), b_->incidence(), walls(),
                                 body_force(), relax_params(), relax_scratch()),
                    RelaxScheme::cg);

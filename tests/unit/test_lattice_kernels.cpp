@@ -125,6 +125,37 @@ TEST(LatticeForces, MatchSerialReferenceAndAreThreadIndependent) {
   EXPECT_GT(m1, 0);
 }
 
+// cg's preconditioner with the springs' diagonal cached once per relaxation gives the same
+// bits as walking every particle's bonds: intact particles read the cache, particles with a
+// broken bond (in contact or not) still walk theirs; walls add on top. 1 and 2 threads.
+TEST(LatticeForces, CachedSpringDiagonalPreconditionsWithTheSameBits) {
+  Lattice L = random_lattice(5);
+  const Walls w = test_walls();
+  auto p = L.particles.view();
+  const auto b = L.bonds.view();
+  const auto inc = L.bonds.incidence();
+  lattice_forces(Serial{}, p, b, inc, w, BodyForce{});
+  std::vector<real> diag(p.n);
+  spring_diagonal(Serial{}, b, inc, diag.data());
+  index_t cached = 0, walked = 0;
+  for (real d : diag) (d >= 0 ? cached : walked) += 1;
+  ASSERT_GT(cached, p.n / 10);  // both paths are exercised
+  ASSERT_GT(walked, p.n / 10);
+  for (int threads : {1, 2}) {
+    set_thread_count(threads);
+    std::vector<real> ax(p.n, 0.5), ay(p.n, -0.25), bx = ax, by = ay;
+    const auto da = precondition(Threads{0}, p, b, inc, w, 1e-12, ax.data(), ay.data());
+    const auto db =
+        precondition(Threads{0}, p, b, inc, w, 1e-12, bx.data(), by.data(), diag.data());
+    EXPECT_EQ(ax, bx) << threads;
+    EXPECT_EQ(ay, by) << threads;
+    EXPECT_EQ(da.new_z, db.new_z);
+    EXPECT_EQ(da.old_z, db.old_z);
+    EXPECT_NE(da.new_z, 0);
+  }
+  set_thread_count(0);
+}
+
 TEST(LatticeForces, BrokenPairsRepelOnlyInCompression) {
   EXPECT_NEAR(bond_tension(0.9, 1.0, 2.0, true), -0.2, 1e-15);  // pushed together: repels
   EXPECT_EQ(bond_tension(1.1, 1.0, 2.0, true), 0.0);             // pulled apart: nothing

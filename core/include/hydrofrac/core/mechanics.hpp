@@ -194,7 +194,7 @@ class Mechanics {
   RelaxReport relax_sor();
   RelaxReport relax_cg();
   RelaxParams relax_params() const;  // the kernel drivers' parameters from params_
-  RelaxScratch relax_scratch();      // views of zx_ .. dy_ and bond_scratch_
+  RelaxScratch relax_scratch();      // views of zx_ .. dy_, bond_scratch_, spring_diag_
   void count_breaks(index_t bond, index_t step, index_t round, real ratio, BreakReport& r);
 
   ParticleStore* p_;
@@ -205,6 +205,7 @@ class Mechanics {
   real kmax_ = 1, force_scale_ = 1, wall_k_ = 1, area_ = 1, box_width_ = 1, mean_rest_ = 1;
   real time_ = 0, box_area_ = 0;
   std::vector<real> zx_, zy_, dx_, dy_;  // CG vectors
+  std::vector<real> spring_diag_;        // cg's Jacobi diagonal, springs' share
   // One value per bond, shared: tension / length in the two-pass force, then the strength
   // ratios of the breaking rule (which are read before the next relaxation).
   std::vector<real> bond_scratch_;

@@ -53,25 +53,27 @@ struct RelaxResultT {
 };
 using RelaxResult = RelaxResultT<real>;
 
-// Caller-owned scratch: 4 particle-sized arrays (CG vectors) and one bond-sized array
-// (the per-bond tension / length of the two-pass force evaluation).
+// Caller-owned scratch: 4 particle-sized arrays (CG vectors), one bond-sized array (the
+// per-bond tension / length of the two-pass force evaluation) and the spring part of cg's
+// Jacobi diagonal (particle-sized; null: cg walks every particle's bonds each iteration).
 template <class T>
 struct RelaxScratchT {
   T* zx = nullptr; T* zy = nullptr; T* dx = nullptr; T* dy = nullptr;  // n_particles each
   T* bond_scale = nullptr;                                               // n_bonds
+  T* spring_diag = nullptr;                                              // n_particles
 };
 using RelaxScratch = RelaxScratchT<real>;
 
 // Values of scratch relax_cg / relax_sor need.
 constexpr std::ptrdiff_t relax_scratch_size(index_t n_particles, index_t n_bonds) {
-  return std::ptrdiff_t(4) * n_particles + std::ptrdiff_t(n_bonds);
+  return std::ptrdiff_t(5) * n_particles + std::ptrdiff_t(n_bonds);
 }
 // Carves one block of relax_scratch_size(n_particles, n_bonds) values into the arrays.
 template <class T>
 constexpr RelaxScratchT<T> relax_scratch(T* block, index_t n_particles, index_t n_bonds) {
   (void)n_bonds;
   const std::ptrdiff_t n = n_particles;
-  return {block, block + n, block + 2 * n, block + 3 * n, block + 4 * n};
+  return {block, block + n, block + 2 * n, block + 3 * n, block + 5 * n, block + 4 * n};
 }
 
 // A colouring of the bond graph for sor: members[first[c] .. first[c+1]) are the particles
@@ -160,7 +162,9 @@ RelaxResultT<T> relax_cg(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidence
     r.converged = true;
     return r;
   }
-  T rz = precondition(sp, p, b, inc, w, prm.kmin, zx, zy).new_z;
+  // The springs' share of the Jacobi diagonal is fixed during a relaxation: once here.
+  if (scr.spring_diag) spring_diagonal(sp, b, inc, scr.spring_diag);
+  T rz = precondition(sp, p, b, inc, w, prm.kmin, zx, zy, scr.spring_diag).new_z;
   MaxDot<T> dir = update_direction(sp, p, zx, zy, T(0), dx, dy);  // .dot = F . d
   T alpha_prev = T(1);
   for (index_t it = 1; it <= prm.max_iterations; ++it) {
@@ -220,7 +224,7 @@ RelaxResultT<T> relax_cg(Space sp, ParticleViewT<T> p, BondViewT<T> b, Incidence
       r.converged = true;
       return r;
     }
-    const PreconditionDots<T> pd = precondition(sp, p, b, inc, w, prm.kmin, zx, zy);
+    const PreconditionDots<T> pd = precondition(sp, p, b, inc, w, prm.kmin, zx, zy, scr.spring_diag);
     const T beta = std::max<T>(T(0), (pd.new_z - pd.old_z) / rz);
     rz = pd.new_z;
     dir = update_direction(sp, p, zx, zy, beta, dx, dy);

@@ -81,13 +81,33 @@ struct PreconditionDots {
   T new_z = 0, old_z = 0;
 };
 
+// The spring part of the Jacobi diagonal, for precondition: diag[q] = the sum of k over q's
+// bonds (in its CSR order) when none of them is broken, else -1 (a broken bond counts only
+// while it is in contact, so precondition walks that particle's bonds every time). Valid
+// while the bonds' k and broken flags stay as they are (one relaxation).
+template <class Space, class T>
+void spring_diagonal(Space s, BondViewT<T> b, IncidenceView inc, T* diag) {
+  parallel_for(s, inc.n, [=](index_t q) {
+    T ks = 0;
+    bool intact = true;
+    for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
+      const index_t e = inc.bond[c];
+      intact = intact && !b.broken[e];
+      ks += b.k[e];
+    }
+    diag[q] = intact ? ks : T(-1);
+  });
+}
+
 // Jacobi-preconditioned direction for CG: (zx, zy) = F / diag, zero on fixed particles.
 // diag is the particle's sum of active spring stiffnesses plus its wall contacts on that
 // axis (floored at kmin). Returns sum F.z of the new z and, read before it is overwritten,
-// sum F.z of the old one (both over free particles).
+// sum F.z of the old one (both over free particles). spring_diag (spring_diagonal's, or
+// null) saves walking the bonds of every particle without a broken one: the same bits.
 template <class Space, class T>
 PreconditionDots<T> precondition(Space s, ParticleViewT<T> p, BondViewT<T> b,
-                                 IncidenceView inc, WallsT<T> w, T kmin, T* zx, T* zy) {
+                                 IncidenceView inc, WallsT<T> w, T kmin, T* zx, T* zy,
+                                 const T* spring_diag = nullptr) {
   struct Plus {
     constexpr PreconditionDots<T> operator()(PreconditionDots<T> a, PreconditionDots<T> c) const {
       return {a.new_z + c.new_z, a.old_z + c.old_z};
@@ -101,15 +121,18 @@ PreconditionDots<T> precondition(Space s, ParticleViewT<T> p, BondViewT<T> b,
           return PreconditionDots<T>{};
         }
         const T old_z = p.fx[q] * zx[q] + p.fy[q] * zy[q];
-        T ks = 0;
         const T xq = p.x[q], yq = p.y[q];
-        for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-          const index_t e = inc.bond[c], o = other_end(b, e, q);
-          if (!b.broken[e]) {
-            ks += b.k[e];
-          } else {
-            const T dx = p.x[o] - xq, dy = p.y[o] - yq;
-            if (dx * dx + dy * dy < b.rest[e] * b.rest[e]) ks += b.k[e];
+        T ks = spring_diag ? spring_diag[q] : T(-1);
+        if (ks < T(0)) {
+          ks = 0;
+          for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
+            const index_t e = inc.bond[c], o = other_end(b, e, q);
+            if (!b.broken[e]) {
+              ks += b.k[e];
+            } else {
+              const T dx = p.x[o] - xq, dy = p.y[o] - yq;
+              if (dx * dx + dy * dy < b.rest[e] * b.rest[e]) ks += b.k[e];
+            }
           }
         }
         T fx = 0, fy = 0, kx = ks, ky = ks;
