@@ -281,8 +281,10 @@ TEST(Coupling, BinsAreAStableSortByCellRowOnEveryThreadCount) {
 
 // The row-packed deposit sums exactly what a plain per-node gather sums, in the same order,
 // for every field, on a disordered lattice that overhangs the grid (clamped
-// particles), with solid velocity and a permeability factor, for several slot counts.
-TEST(Coupling, DepositEqualsAPlainNodeGather) {
+// particles), with solid velocity and a permeability factor, for several slot counts; on a
+// grid of spacing `ratio` lattice spacings.
+void check_deposit_against_plain_gather(real ratio) {
+  SCOPED_TRACE(ratio);
   Lattice L = lattice_in_box(120, 1.0, 1.0);
   std::mt19937_64 rng(5);
   std::normal_distribution<real> d(0.0, 0.3 * L.spec.spacing);
@@ -293,7 +295,7 @@ TEST(Coupling, DepositEqualsAPlainNodeGather) {
     L.particles.y[q] += d(rng);
     L.particles.fluid_radius[q] *= 1.0 + 0.1 * std::sin(0.3 * q);
   }
-  PressureGrid g = build_grid(1.0, 1.0, L.spec.spacing, 2.0);
+  PressureGrid g = build_grid(1.0, 1.0, L.spec.spacing, ratio);
   const ParticleView p = L.particles.view();
   const index_t n = p.n, nx = g.nx(), ny = g.ny(), cells = (nx - 1) * (ny - 1);
   std::vector<index_t> by_row(n), row_counts(ny - 1);
@@ -382,6 +384,12 @@ TEST(Coupling, DepositEqualsAPlainNodeGather) {
         ASSERT_PRED3(near, g.vsy[o], want_vy[o], scale_vy[o]) << o;
       }
     }
+}
+
+// The paper's grid (ratio 2), the finest one (ratio 1: some cells empty) and a 5 x 5 one
+// (hundreds of particles per cell).
+TEST(Coupling, DepositEqualsAPlainNodeGather) {
+  for (real ratio : {2.0, 1.0, 30.0}) check_deposit_against_plain_gather(ratio);
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ inline std::ptrdiff_t bin_row_counts_size(index_t ny, index_t chunks) {
 
 // Where cell row cj's particles sit in by_row, after bin_particles: [begin, end).
 inline index_t cell_row_end(CellBinsView bins, index_t cj) {
-  return bins.row_counts[static_cast<std::ptrdiff_t>(bins.chunks - 1) * bins.n_rows + cj];
+  const index_t last = std::max<index_t>(bins.chunks, 1) - 1;  // as bin_particles counts
+  return bins.row_counts[static_cast<std::ptrdiff_t>(last) * bins.n_rows + cj];
 }
 inline index_t cell_row_begin(CellBinsView bins, index_t cj) {
   return cj > 0 ? cell_row_end(bins, cj - 1) : 0;
