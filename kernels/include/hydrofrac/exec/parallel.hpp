@@ -46,6 +46,13 @@ void parallel_for(Threads s, index_t n, F f) {
                 });
 }
 
+// Start of part k of [0, n) split into `parts` contiguous parts as evenly as possible (part
+// k is [part_begin(n, parts, k), part_begin(n, parts, k + 1))): how work items of a fixed
+// count share a range, whatever runs them.
+constexpr index_t part_begin(index_t n, index_t parts, index_t k) {
+  return static_cast<index_t>(static_cast<long long>(n) * k / parts);
+}
+
 // f(j0, j1) for the groups of `rows` consecutive rows [j0, j1) of e (the last one may be
 // shorter), groups in parallel: for kernels that carry data from row to row. The serial
 // threshold of Threads counts all nx * ny items.

@@ -85,16 +85,35 @@ inline T tent_weight(T fx, T fy, index_t di, index_t dj) {
   return (di ? fx : T(1) - fx) * (dj ? fy : T(1) - fy);
 }
 
+namespace detail {
+
+// f(cj, q0, q1) for each run [q0, q1) of consecutive particles of [begin, end) in one cell
+// row cj, in order (a lattice row is one run).
+template <class T, class F>
+inline void for_cell_row_runs(const T* y, index_t begin, index_t end, index_t ny, T dx, T y0,
+                              F f) {
+  index_t q0 = begin;
+  while (q0 < end) {
+    const index_t cj = cell_row(y[q0], ny, dx, y0);
+    index_t q1 = q0 + 1;
+    while (q1 < end && cell_row(y[q1], ny, dx, y0) == cj) ++q1;
+    f(cj, q0, q1);
+    q0 = q1;
+  }
+}
+
+}  // namespace detail
+
 // Bins the particles by cell row: a stable counting sort, every pass over the particles
 // parallel on `s`:
 //   1. per chunk of particles: a count per cell row;
 //   2. (serial, chunks * rows) each chunk's offset in each row;
 //   3. per chunk: particle indices into by_row, in particle order.
 // Chunks cover ascending particle ranges, so every row's list ascends: the result is the
-// same for any space, thread count and chunk count. A run of particles in one row (a
-// lattice row is one) is counted and placed through registers, not by a chain of
-// increments of one memory cell. The sort by cell within a row is the deposit's (it packs
-// each row it touches). bins.by_row holds n_particles entries, bins.row_counts
+// same for any space, thread count and chunk count. Each chunk is walked in runs of one row
+// (for_cell_row_runs; a lattice row is one run), each run counted and placed through a
+// register, not by a chain of increments of one memory cell. The sort by cell within a row
+// is the deposit's (it packs each row it touches). bins.by_row holds n_particles entries, bins.row_counts
 // bin_row_counts_size(ny, bins.chunks).
 template <class Space, class T>
 void bin_particles(Space s, ParticleViewT<T> p, GridViewT<T> g, CellBinsView bins) {
@@ -102,24 +121,14 @@ void bin_particles(Space s, ParticleViewT<T> p, GridViewT<T> g, CellBinsView bin
   const T dx = g.dx, y0 = g.y0;
   if constexpr (std::is_same_v<Space, Threads>)
     s.min_parallel = n >= s.min_parallel ? 0 : chunks + 1;
-  auto chunk_begin = [=](index_t c) {
-    return static_cast<index_t>(static_cast<long long>(n) * c / chunks);
-  };
   index_t* counts = bins.row_counts;
   parallel_for(s, chunks, [=](index_t c) {
     index_t* count = counts + static_cast<std::ptrdiff_t>(c) * rows;
     std::fill(count, count + rows, index_t(0));
-    index_t row = 0, run = 0;
-    for (index_t q = chunk_begin(c), q1 = chunk_begin(c + 1); q < q1; ++q) {
-      const index_t cj = cell_row(p.y[q], ny, dx, y0);
-      if (cj != row) {
-        count[row] += run;
-        row = cj;
-        run = 0;
-      }
-      ++run;
-    }
-    count[row] += run;
+    detail::for_cell_row_runs(p.y, part_begin(n, chunks, c), part_begin(n, chunks, c + 1), ny,
+                              dx, y0, [=](index_t cj, index_t q0, index_t q1) {
+                                count[cj] += q1 - q0;
+                              });
   });
   // Offsets: rows in order, chunks in order within a row.
   index_t at = 0;
@@ -133,17 +142,12 @@ void bin_particles(Space s, ParticleViewT<T> p, GridViewT<T> g, CellBinsView bin
   index_t* by_row = bins.by_row;
   parallel_for(s, chunks, [=](index_t c) {
     index_t* cursor = counts + static_cast<std::ptrdiff_t>(c) * rows;
-    index_t row = 0, to = cursor[0];  // the current run's row and its cursor
-    for (index_t q = chunk_begin(c), q1 = chunk_begin(c + 1); q < q1; ++q) {
-      const index_t cj = cell_row(p.y[q], ny, dx, y0);
-      if (cj != row) {
-        cursor[row] = to;
-        row = cj;
-        to = cursor[cj];
-      }
-      by_row[to++] = q;
-    }
-    cursor[row] = to;
+    detail::for_cell_row_runs(p.y, part_begin(n, chunks, c), part_begin(n, chunks, c + 1), ny,
+                              dx, y0, [=](index_t cj, index_t q0, index_t q1) {
+                                index_t to = cursor[cj];  // in a register along the run
+                                for (index_t q = q0; q < q1; ++q) by_row[to++] = q;
+                                cursor[cj] = to;
+                              });
   });
   // Each chunk's cursor now sits at its end in every row: the last chunk's is the row's end.
 }
@@ -221,8 +225,8 @@ template <class T>
 void pack_cell_row(ParticleViewT<T> p, GridViewT<T> g, CellBinsView bins, index_t cj,
                    bool velocity, PackedCellRow<T>& r) {
   const index_t nx = g.nx, ny = g.ny, width = nx - 1;
-  const index_t* run = bins.by_row + cell_row_begin(bins, cj);
-  const index_t m = cell_row_end(bins, cj) - cell_row_begin(bins, cj);
+  const index_t begin = cell_row_begin(bins, cj), m = cell_row_end(bins, cj) - begin;
+  const index_t* run = bins.by_row + begin;
   index_t* f = r.first;
   std::fill(f, f + nx, index_t(0));
   for (index_t k = 0; k < m; ++k) ++f[cell_column(p.x[run[k]], nx, g.dx, g.x0) + 1];
@@ -289,8 +293,7 @@ void deposit_particles(Space s, ParticleViewT<T> p, GridViewT<T> g, CellBinsView
   if constexpr (std::is_same_v<Space, Threads>)
     s.min_parallel = static_cast<long long>(nx) * ny >= s.min_parallel ? 0 : slots + 1;
   parallel_for(s, slots, [=](index_t item) {
-    const index_t j0 = static_cast<index_t>(static_cast<long long>(ny) * item / slots);
-    const index_t j1 = static_cast<index_t>(static_cast<long long>(ny) * (item + 1) / slots);
+    const index_t j0 = part_begin(ny, slots, item), j1 = part_begin(ny, slots, item + 1);
     T* values = scratch.values + std::ptrdiff_t{10} * capacity * item;
     index_t* offsets = scratch.offsets + std::ptrdiff_t{2} * nx * item;
     auto below = detail::packed_cell_row(values, capacity, offsets);  // cell row j - 1

@@ -419,8 +419,7 @@ void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
     space.min_parallel =
         static_cast<long long>(s.count) * s.length >= space.min_parallel ? 0 : slots + 1;
   parallel_for(space, slots, [=](index_t q) {
-    const index_t g0 = static_cast<index_t>(static_cast<long long>(groups) * q / slots);
-    const index_t g1 = static_cast<index_t>(static_cast<long long>(groups) * (q + 1) / slots);
+    const index_t g0 = part_begin(groups, slots, q), g1 = part_begin(groups, slots, q + 1);
     if (adjacent) {
       // Lines a .. b-1; the sweep's first and last lines each alone (masked neighbours).
       index_t a = g0, b = g1;

@@ -222,8 +222,7 @@ void solve_tridiag_lines(Space space, TridiagLinesView<T> s, T* scratch, index_t
     space.min_parallel =
         static_cast<long long>(s.count) * s.length >= space.min_parallel ? 0 : slots + 1;
   parallel_for(space, slots, [=](index_t q) {
-    const index_t g0 = static_cast<index_t>(static_cast<long long>(groups) * q / slots);
-    const index_t g1 = static_cast<index_t>(static_cast<long long>(groups) * (q + 1) / slots);
+    const index_t g0 = part_begin(groups, slots, q), g1 = part_begin(groups, slots, q + 1);
     const index_t l0 = g0 * W, l1 = std::min(s.count, g1 * W);
     if (l1 <= l0) return;
     const std::ptrdiff_t off = static_cast<std::ptrdiff_t>(l0) * s.line_stride;
