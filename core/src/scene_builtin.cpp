@@ -654,46 +654,39 @@ constexpr std::string_view gravity_compression = R"toml(# gravity-compression: t
 # the vertical, mirror-symmetric (conjugate shear fractures) rising from the source, not
 # one vertical fracture.
 #
-# At rest sigma_v = 7.4 MPa (top) to 22.1 MPa (bottom), sigma_h = sigma_v / 3. Compression
-# at 1e-7 per step raises sigma_h by E * 1e-7 = 8 kPa per step, so sigma_h passes sigma_v at
-# the top after (7.4 - 2.5) / 0.008 = 600 steps and the horizontal becomes the largest
-# compressive stress while the source pressure (2 Pa/s, 173 kPa per step, to 40 MPa)
-# drives failure from the bottom centre.
-# Measured: NOT yet the paper's Fig. 10. A trial at 2e-6 per step with a 1 Pa/s source
-# (sigma_h > sigma_v everywhere by step 92) broke 60 springs by step 400, all in the edge
-# columns against the side walls, none at the source (9 min at ~0.7 steps/s on a loaded
-# machine). With these built-in numbers sigma_h stays below sigma_v at the source for the
-# first ~1800 steps, so the source fracture is expected to be the vertical one of
-# gravity-extension.
-# Found since (issue 5): the edge-column breaks came from the staggered rows, only every
-# other one touching a side wall; flush_sides = true (below) removes them (at 2e-6 per step
-# only a few breaks remain, in the top and bottom rows next to the right wall, whose end
-# particles still fall a/2 short). Two limits then remain. (1) Jacking: the upward seepage
-# force is the integral of P over the base, and once it reaches the buoyant weight plus the
-# overburden (2.2e10 N/m here) the fluid lifts the box and the run stops; with grain 1e-6 m
-# that happened at a 56 MPa source with nothing broken, because under sigma_h > sigma_v the
-# source must open a crack against sigma_v(base) = 22 MPa, i.e. raise P locally above the
-# lithostatic stress that the mean P on the base may not reach. (2) With the pressure kept
-# local (100 m depth, grain 5e-7 m, alpha = 0.14, 4 Pa/s) the source does break, from 35 MPa
-# on, but under sigma_h > sigma_v the crack runs as a sill along the base, with one branch
-# rising at ~45 degrees, until jacking at 71 MPa.
-# The lead to follow: a drained base. The same trial with fluid.bottom = dirichlet 0 (the
-# source nodes still held), compression at 5.6e-7 per step (sigma_h reaches sigma_v at
-# mid-height when the source breaks) and the source capped at 80 MPa grows two inclined
-# sets from the source, a V: 171 springs by step 250 (the cap), 181 by 350; left of the source 103
-# events along 128.9 deg (anisotropy 0.43), right 78 along 51.9 deg (0.87), 360 m x 229 m.
-# Only the left set's anisotropy (> 0.5 asked) fails the test; with a 120 MPa cap the
-# left set turns horizontal. Not adopted here: it needs alpha = 0.14 and 5.6 times the
-# hint's strain rate, and was not yet checked for robustness.
-# The columns lattice ([lattice] orientation = "columns", issue 5) in that drained-base
-# trial (seed 1, 350 steps, 2m13s at --threads 1) does not give the V either: 237 springs,
-# a vertical stem from the source to ~200 m, a sill along the base (125 broken vertical
-# springs: horizontal cracks), straight branches rising to the right along the lattice's
-# 30-degree line, and a few breaks under the top wall; left of the source 116 events along
-# 99.8 deg (anisotropy 0.63), right 121 along 12.5 deg (0.71): not mirror images. Its
-# straight lines are at 90 and +-30 degrees, none near the +-30-45 degrees from the
-# vertical of a conjugate pair except the 30-degree ones, which run one way only; the
-# per-axis wall contact suggested for the base was not tried.
+# A 1 km box whose top lies 100 m below the surface: sigma_v = rho_eff g z = 1.5 MPa at the
+# top and 16.2 MPa at the base (rho_eff = 1500 kg/m^3), sigma_h = sigma_v / 3 after settling.
+# Compression at 4.63e-12 1/s = 4e-7 per day-step raises sigma_h by E * 4e-7 = 32 kPa per
+# step: sigma_h passes sigma_v at mid-height (8.8 MPa) after ~180 steps, so the horizontal
+# becomes the largest compressive stress in the upper half while the source (4 Pa/s =
+# 346 kPa per step, to 80 MPa at step ~250) drives failure from the bottom centre.
+# The first springs break at the source at step 46 (15.9 MPa, about sigma_v at the base).
+#
+# Why the base is drained (bottom P = 0, the source nodes held): with a no-flow base the
+# upward seepage force is the integral of P over the base, and once it reaches the buoyant
+# weight plus the overburden the fluid lifts the whole box (hydraulic jacking) before the
+# source, which must open a crack against sigma_v(base), breaks anything (seen at 56 MPa
+# with a 500 m depth and grain 1e-6 m). Why grain 5e-7 m (alpha = 0.14) and 100 m depth:
+# they keep the pressure local, so the source reaches the cracking pressure; with a no-flow
+# base the crack then runs as a sill along the base until jacking at 71 MPa.
+# Why disorder +-40 % (the original code's +-60 % is the hint): the two sets grow along
+# the lattice's two lines 30 degrees either side of the vertical, which are mirror images
+# of each other; with +-60 % more runs grow a sill branch on one side.
+#
+# Measured, 350 steps, seeds 1-12 (events left and right of the source; each set's axis
+# and anisotropy from the second moments of its break positions):
+#   seed 1: left 86 breaks along 118.2 deg (anisotropy 0.77), right 83 along 57.4 deg
+#   (0.89): mirror images within 4.3 deg; 340 m x 264 m, first break step 46.
+#   A V of two inclined sets forms in all 12 seeds; 8 of 12 (1, 2, 3, 4, 6, 9, 10, 12) pass
+#   every check of the scene test (anisotropy > 0.5 on each side, each 20-70 deg from the
+#   vertical, mirror images within 15 deg). The other 4 grow a horizontal sill from one leg
+#   late in the run (seeds 5, 8) or a second, steeper leg on one side (seeds 7, 11).
+#   Seeds 1-6 against changes of one parameter: +-60 % disorder, none pass (the same V with
+#   broader legs: anisotropy 0.2-0.4 on one side, or mirror images off by 16-21 deg);
+#   +-45 %, 4 pass; 1e-7 per step (sigma_h passes sigma_v at mid-height only at step ~760),
+#   1 passes, the legs steeper and branching; at 200 m depth 3 of 8 pass (more sills). At
+#   5.6e-7 per step 5 of 6 pass, with the source capped at 60 or 70 MPa 1 and 3.
+# About 25 s at --threads 1.
 
 [scene]
 name = "gravity-compression"
@@ -703,11 +696,11 @@ description = "Gravity, lateral compression and a bottom fluid source: conjugate
 nx = 100
 width = 1000.0
 height = 1000.0
-depth = 500.0
+depth = 100.0                 # [m] the box spans 100-1100 m depth
 young_modulus = 8e10
 tensile_strength = 1e7
 disorder = "uniform"
-disorder_spread = 0.6
+disorder_spread = 0.4         # see above
 seed = 1
 
 [relaxation]
@@ -717,12 +710,15 @@ scheme = "cg"
 mu = 1e-3
 beta = 4.5e-10
 rho_f = 1000.0
-grain_diameter = 2e-6
+grain_diameter = 5e-7         # [m] K = 2.3e-16 m^2: alpha = 0.14, the pressure stays local
 grid_ratio = 2.0
 integrator = "rannacher"
 
 [fluid.top]
 type = "dirichlet"
+value = 0.0
+[fluid.bottom]
+type = "dirichlet"            # a drained base (see above); the source nodes are held
 value = 0.0
 
 [[source]]
@@ -730,8 +726,8 @@ kind = "pressure-rate"
 x = 500.0
 y = 0.0
 radius = 30.0
-rate = 2.0
-max = 4e7
+rate = 4.0                    # [Pa/s] 346 kPa per step
+max = 8e7                     # [Pa] reached at step ~250
 
 [gravity]
 g = 9.81
@@ -740,17 +736,17 @@ settle_steps = 20
 
 [loading]
 mode = "compression"
-strain_rate = 1.1574074074074074e-12   # [1/s] 1e-7 per day-step
-flush_sides = true            # every row touches the side walls (see above)
+strain_rate = 4.6296296296296294e-12   # [1/s] 4e-7 per day-step
+flush_sides = true            # every row touches the side walls (see gravity-extension)
 
 [time]
 dt = 86400.0
-steps = 2000
+steps = 350
 
 [output]
-every = 25
-images = [250, 500, 1000]
-checkpoint_every = 500
+every = 50
+images = [150, 250, 350]
+checkpoint_every = 100
 )toml";
 
 const std::vector<std::pair<std::string, std::string_view>>& builtins() {

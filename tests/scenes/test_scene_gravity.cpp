@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "conjugate_sets.hpp"
 #include "gscene_run.hpp"
-#include "hydrofrac/core/fracture_stats.hpp"
 
 namespace {
 
@@ -35,37 +35,16 @@ TEST(SceneGravity, DISABLED_ExtensionGrowsOneVerticalFractureFromTheBottomSource
   EXPECT_LE(json_number(j, "largest_cluster"), broken);
 }
 
-// DISABLED: not yet met, see the scene text.
-TEST(SceneGravity, DISABLED_CompressionGrowsTwoInclinedMirrorSymmetricSets) {
+// Measured (seed 1, 350 steps): left 86 breaks along 118.2 deg (anisotropy 0.77), right 83
+// along 57.4 deg (0.89), mirror images within 4.3 deg, 340 m x 264 m. Seeds 1-12: 8 pass
+// (tests/long/test_gravity_compression_seeds.cpp).
+TEST(SceneGravity, CompressionGrowsTwoInclinedMirrorSymmetricSets) {
   const auto dir = run_scene("gravity-compression", "gravity_compression", "--no-images");
-  const std::string j = analyze(dir);
-  ASSERT_GT(json_number(j, "broken_springs"), 20) << j;
-  auto ev = read_csv(dir / "events.csv");
-  const auto& x = ev["x"];
-  const auto& y = ev["y"];
-  ASSERT_EQ(x.size(), y.size());
-  const double xs = 500;  // the source's x [m] (bottom centre)
-  std::vector<double> lx, ly, rx, ry;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (x[k] < xs) lx.push_back(x[k]), ly.push_back(y[k]);
-    if (x[k] > xs) rx.push_back(x[k]), ry.push_back(y[k]);
-  }
-  const hf::PointSetAxis L = hf::point_set_axis(lx, ly), R = hf::point_set_axis(rx, ry);
-  const double n = static_cast<double>(x.size());
-  EXPECT_GT(L.n, 0.25 * n) << "a set left of the source";
-  EXPECT_GT(R.n, 0.25 * n) << "a set right of the source";
-  // Each set is elongated and inclined: 20-70 deg from the vertical.
-  EXPECT_GT(L.anisotropy, 0.5);
-  EXPECT_GT(R.anisotropy, 0.5);
-  EXPECT_GT(std::abs(L.direction_deg - 90), 20) << "left set direction " << L.direction_deg;
-  EXPECT_LT(std::abs(L.direction_deg - 90), 70) << "left set direction " << L.direction_deg;
-  EXPECT_GT(std::abs(R.direction_deg - 90), 20) << "right set direction " << R.direction_deg;
-  EXPECT_LT(std::abs(R.direction_deg - 90), 70) << "right set direction " << R.direction_deg;
-  // Mirror images: one leans left, the other right, by about the same angle.
-  EXPECT_LT((L.direction_deg - 90) * (R.direction_deg - 90), 0) << L.direction_deg << " " << R.direction_deg;
-  EXPECT_NEAR(L.direction_deg, 180 - R.direction_deg, 15) << L.direction_deg << " " << R.direction_deg;
-  // Not a single vertical fracture: the whole pattern is not a narrow vertical band.
-  EXPECT_LT(json_number(j, "height"), 3 * json_number(j, "width")) << j;
+  const ConjugateSets c = measure_conjugate_sets(dir, 500);  // the source's x [m]
+  EXPECT_EQ(conjugate_set_failures(c), "")
+      << "left " << c.left.n << " along " << c.left.direction_deg << " (" << c.left.anisotropy
+      << "), right " << c.right.n << " along " << c.right.direction_deg << " ("
+      << c.right.anisotropy << ")";
 }
 
 }  // namespace

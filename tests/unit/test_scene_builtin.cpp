@@ -96,9 +96,11 @@ TEST(SceneBuiltin, DiffusionNumbersAreOfOrderOneToTwentyFive) {
     for (const auto& v : hf::expand_sweep(hf::load_scene(n))) {
       SCOPED_TRACE(v.scene.name);
       const Matrix m = matrix_of(v);
-      if (n.rfind("point-source", 0) == 0) {
+      if (n.rfind("point-source", 0) == 0 || n == "gravity-compression") {
         // The point-source family keeps the pressurised region local at first failure
-        // (sqrt(4 D t) ~ 200 m, see the scene text), hence alpha of order 0.05-0.3.
+        // (sqrt(4 D t) ~ 200 m, see the scene text), hence alpha of order 0.05-0.3; so does
+        // gravity-compression, whose source must open a crack against sigma_v(base) before
+        // the pore pressure spreads over the base.
         EXPECT_GT(m.alpha, 0.05);
         EXPECT_LT(m.alpha, 0.3);
       } else {
@@ -159,8 +161,13 @@ TEST(SceneBuiltin, GravityScenesFollowThePaper) {
     EXPECT_EQ(s.fluid.top.type, hf::BoundaryType::dirichlet);
     EXPECT_EQ(s.fluid.left.type, hf::BoundaryType::no_flow);
     EXPECT_DOUBLE_EQ(s.sources.at(0).y, 0);
-    EXPECT_NEAR(s.loading.strain_rate * s.time.dt, 1e-7, 1e-15);  // the hint: 1e-7 per step
   }
+  // Extension at the hint's 1e-7 per step; compression at 4e-7 per step, so that sigma_h
+  // passes sigma_v in the upper half while the source breaks (see the scene text).
+  EXPECT_NEAR(hf::load_scene("gravity-extension").loading.strain_rate * 86400, 1e-7, 1e-15);
+  EXPECT_NEAR(hf::load_scene("gravity-compression").loading.strain_rate * 86400, 4e-7, 1e-15);
+  EXPECT_EQ(hf::load_scene("gravity-extension").fluid.bottom.type, hf::BoundaryType::no_flow);
+  EXPECT_EQ(hf::load_scene("gravity-compression").fluid.bottom.type, hf::BoundaryType::dirichlet);
   EXPECT_EQ(hf::load_scene("gravity-extension").loading.mode, hf::LoadingMode::extension);
   EXPECT_EQ(hf::load_scene("gravity-compression").loading.mode, hf::LoadingMode::compression);
 }
