@@ -581,6 +581,13 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # is less than 3 times its width in both; at 34 MPa two seeds of five pass. Not robust, so
 # the built-in scene keeps orientation = "rows" (its 2.95x is the closer) and the test
 # stays disabled.
+# Tried since, rows lattice, 1000 steps unless said: a source radius of 15 m (one node)
+# leans 25 deg and reaches the top, 1.7x (seeds 1, 2); half the extension rate over 2000
+# steps rises slower and leans more (2.7x at step 1000, 2.0x at 2000, seed 1; seed 2 2.1x at
+# step 1000); a drained base (gravity-compression's) at a 30-50 MPa source: by step 700 the
+# breaks span the box (1.0-1.4x, seeds 1, 2); the gravity-compression setup with extension
+# instead (100 m depth, alpha = 0.14, +-40 %, 350 steps) grows a broad fan, 1.3-2.4x, in
+# both lattices (and 2 of 6 runs stop: cg does not converge in an avalanche).
 
 [scene]
 name = "gravity-extension"
@@ -686,6 +693,8 @@ constexpr std::string_view gravity_compression = R"toml(# gravity-compression: t
 #   +-45 %, 4 pass; 1e-7 per step (sigma_h passes sigma_v at mid-height only at step ~760),
 #   1 passes, the legs steeper and branching; at 200 m depth 3 of 8 pass (more sills). At
 #   5.6e-7 per step 5 of 6 pass, with the source capped at 60 or 70 MPa 1 and 3.
+#   The avalanches are chaotic: seed 1 with the source rate changed by 1e-8 to 3e-6
+#   (relative) gives the same V in 6 of 8 runs and a sill on the right in 2.
 # About 25 s at --threads 1.
 
 [scene]

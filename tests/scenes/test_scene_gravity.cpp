@@ -37,7 +37,10 @@ TEST(SceneGravity, DISABLED_ExtensionGrowsOneVerticalFractureFromTheBottomSource
 
 // Measured (seed 1, 350 steps): left 86 breaks along 118.2 deg (anisotropy 0.77), right 83
 // along 57.4 deg (0.89), mirror images within 4.3 deg, 340 m x 264 m. Seeds 1-12: 8 pass
-// (tests/long/test_gravity_compression_seeds.cpp).
+// (tests/long/test_gravity_compression_seeds.cpp). The avalanches are chaotic: a source
+// rate changed by 1e-8 to 3e-6 (relative) gives the same V in 6 of 8 runs and a sill on the
+// right in 2, like a change of seed. The test therefore holds for this build's bits (the
+// same on any thread count, and on any machine with the same compiler and CPU flags).
 TEST(SceneGravity, CompressionGrowsTwoInclinedMirrorSymmetricSets) {
   const auto dir = run_scene("gravity-compression", "gravity_compression", "--no-images");
   const ConjugateSets c = measure_conjugate_sets(dir, 500);  // the source's x [m]
