@@ -339,6 +339,12 @@ constexpr std::string_view point_source_uniaxial = R"toml(# point-source-uniaxia
 # Fluid, storage and source as in point-source (beta = 4.5e-9 1/Pa, d = 1.5e-6 m,
 # alpha = 0.128, 2.5 Pa/s), with the cap at 40 MPa: the confinement sigma_x = 3.3 MPa has
 # to be overcome as well.
+# Known problem (issue 5): the small-stress member stops at step 186 (328 broken springs)
+# with "the servo walls did not settle", after ~10 min, and the large member then does not
+# run. In the avalanche the wall force jitters by ~1 % of its 1e9 N/m target between
+# relaxations at tolerance 1e-6 (~contacts * tolerance * k a), above the servo's 0.1 %;
+# the secant then steps on noise and walks both walls 55-115 m away from the lattice. A
+# bracketed search, or the relaxation 10x tighter, did not finish step 186 in 4-8 min.
 
 [scene]
 name = "point-source-uniaxial"
