@@ -21,9 +21,8 @@ struct ConjugateSets {
 
 // Reads events.csv and `hydrofrac analyze` of run directory `dir`; `xs` is the source's x.
 inline ConjugateSets measure_conjugate_sets(const fs::path& dir, double xs) {
-  auto ev = read_csv(dir / "events.csv");
-  const auto& x = ev["x"];
-  const auto& y = ev["y"];
+  const Csv ev = read_csv(dir / "events.csv");
+  const std::vector<double> x = ev.col("x"), y = ev.col("y");
   std::vector<double> lx, ly, rx, ry;
   for (std::size_t k = 0; k < x.size() && k < y.size(); ++k) {
     if (x[k] < xs) lx.push_back(x[k]), ly.push_back(y[k]);

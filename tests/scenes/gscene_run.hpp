@@ -10,8 +10,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,8 +22,10 @@ namespace fs = std::filesystem;
 
 // The program runner and the JSON readers are shared with the point-source scene tests.
 using scene_test::analyze;
+using scene_test::Csv;
 using scene_test::json_array;
 using scene_test::json_number;
+using scene_test::read_csv;
 using scene_test::run_root;
 
 // Runs `hydrofrac run SCENE --out DIR --force --quiet ARGS`; returns the run directory.
@@ -40,28 +40,6 @@ inline fs::path run_scene(const std::string& scene, const std::string& tag,
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd << "\nsee " << (run_root() / (tag + ".log"));
   return dir;
-}
-
-// A CSV file with a header line, column name -> values.
-inline std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
-  std::map<std::string, std::vector<double>> cols;
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string n;
-    while (std::getline(ss, n, ',')) names.push_back(n);
-  }
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    for (std::size_t c = 0; c < names.size() && std::getline(ss, cell, ','); ++c)
-      cols[names[c]].push_back(std::strtod(cell.c_str(), nullptr));
-  }
-  return cols;
 }
 
 // Snapshot files of a run, in step order.

@@ -49,8 +49,8 @@ TEST(SceneSeepage, SteadyProfileIsLinearAndSeepageForceReachesP0W) {
 
   // Total vertical seepage force over all particles: -int dP/dy dA = P0 W at every step
   // (summed seepage = -int grad P dA, SPEC.md section 4; W = the grid's width).
-  auto h = read_csv(dir / "history.csv");
-  const auto& fy = h["seepage_fy"];
+  const Csv h = read_csv(dir / "history.csv");
+  const std::vector<double> fy = h.col("seepage_fy");
   ASSERT_GE(fy.size(), 10u);
   const double W = s.gx.back() - s.gx.front();
   EXPECT_NEAR(fy.back(), P0 * W, 0.01 * P0 * W);
