@@ -215,13 +215,58 @@ RelaxReport Mechanics::relax() { return relax(params_.scheme); }
 
 RelaxReport Mechanics::relax(RelaxScheme scheme) {
   auto& w = params_.walls;
-  bool any_servo = false;
-  for (const auto& s : w) any_servo |= s.servo;
-  if (!any_servo) return relax_once(scheme);
+  // The servo loops: a lone servo wall controls its own force. Two opposing servo walls
+  // (left + right, bottom + top) are one loop that controls their gap by the mean of their
+  // two forces: the lattice between them is free to shift, so any net body or seepage force
+  // along the axis must be carried as a difference of the two wall forces, and asking each
+  // wall for its own stress would have no solution (the walls would chase the block).
+  struct Loop {
+    int a = -1, b = -1;  // wall sides (b = -1: a lone wall)
+    bool has_prev = false;
+    real prev_u = 0, prev_mis = 0;  // outward displacement and mismatch of the last update
+    // The bracket: the mismatch falls as u grows, so the solution lies outward of the last
+    // u that pushed too hard (lo) and inward of the last that pushed too softly (hi).
+    bool has_lo = false, has_hi = false;
+    real lo = 0, hi = 0;
+    real width1 = 0, width2 = 0;  // the bracket's width one and two updates ago (0: none)
+    bool started = false;
+    real start_u = 0;  // u at this relax call's first update
+  };
+  std::array<Loop, 4> loops{};
+  int nloops = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const int lo = 2 * axis, hi = lo + 1;
+    if (w[lo].servo && w[hi].servo) loops[nloops++] = {lo, hi};
+    else if (w[lo].servo) loops[nloops++] = {lo};
+    else if (w[hi].servo) loops[nloops++] = {hi};
+  }
+  if (nloops == 0) return relax_once(scheme);
+
+  const auto outward = [](int s) { return (s == 0 || s == 2) ? -1.0 : 1.0; };
+  const auto contacts = [&](int s) {
+    index_t n = 0;
+    Walls one = walls();
+    one.active = 1u << s;
+    for (index_t q = 0; q < p_->size(); ++q) {
+      real fx = 0, fy = 0, kx = 0, ky = 0;
+      add_wall_force(one, p_->x[q], p_->y[q], p_->radius[q], fx, fy, kx, ky);
+      n += (kx + ky) > 0;
+    }
+    return n;
+  };
+  const auto touch = [&](int s) {  // move a wall that touches nothing onto the nearest disc
+    real gap = std::numeric_limits<real>::max();
+    for (index_t q = 0; q < p_->size(); ++q) {
+      const real c = (s < 2) ? p_->x[q] : p_->y[q];
+      gap = std::min(gap, (outward(s) > 0) ? w[s].position - (c + p_->radius[q])
+                                           : (c - p_->radius[q]) - w[s].position);
+    }
+    const real move = -(gap + 1e-3 * mean_rest_) * outward(s);  // inward
+    const real cap = 0.5 * mean_rest_;
+    w[s].position += std::clamp(move, -cap, cap);
+  };
 
   RelaxReport total;
-  std::array<real, 4> prev_pos{}, prev_mis{};
-  std::array<bool, 4> has_prev{};
   for (index_t it = 0; it < params_.servo_max_iterations; ++it) {
     RelaxReport r = relax_once(scheme);
     const index_t iters = total.iterations + r.iterations;
@@ -234,46 +279,82 @@ RelaxReport Mechanics::relax(RelaxScheme scheme) {
     total.servo_iterations = it + 1;
     if (!r.converged) return total;
     bool ok = true;
-    for (int s = 0; s < 4; ++s) {
-      if (!w[s].servo) continue;
-      const auto side = static_cast<WallSide>(s);
-      const real target = -w[s].stress * wall_length(side);  // inward push [N/m]
-      const real f = wall_force(side);
-      const real mis = f - target;  // > 0: pushes too hard, move outward
+    for (int l = 0; l < nloops; ++l) {
+      Loop& L = loops[l];
+      const int n = L.b < 0 ? 1 : 2;
+      const int side[2] = {L.a, L.b};
+      real f[2] = {0, 0}, mis = 0, target = 0;
+      for (int k = 0; k < n; ++k) {
+        const auto ws = static_cast<WallSide>(side[k]);
+        const real t = -w[side[k]].stress * wall_length(ws);  // inward push [N/m]
+        f[k] = wall_force(ws);
+        mis += (f[k] - t) / n;  // > 0: pushes too hard, move outward
+        target += t / n;
+      }
       if (std::fabs(mis) <= params_.servo_tolerance * std::max(target, force_scale_ * 1e-12)) continue;
       ok = false;
-      const real outward = (s == 0 || s == 2) ? -1.0 : 1.0;
-      real move;
-      if (f == 0) {  // not touching: move to the nearest disc
-        real gap = std::numeric_limits<real>::max();
-        for (index_t q = 0; q < p_->size(); ++q) {
-          const real c = (s < 2) ? p_->x[q] : p_->y[q];
-          gap = std::min(gap, (outward > 0) ? w[s].position - (c + p_->radius[q])
-                                            : (c - p_->radius[q]) - w[s].position);
-        }
-        move = -(gap + 1e-3 * mean_rest_) * outward;  // inward
-      } else if (has_prev[s] && prev_mis[s] != mis) {
-        // secant on mismatch(position)
-        move = -mis * (w[s].position - prev_pos[s]) / (mis - prev_mis[s]);
+      if (f[0] == 0 || (n == 2 && f[1] == 0)) {
+        for (int k = 0; k < n; ++k)
+          if (f[k] == 0) touch(side[k]);
+        continue;  // no secant history across a contact change
+      }
+      // The loop's coordinate u: the outward displacement of its wall (of each wall of a pair).
+      const real u = outward(L.a) * w[L.a].position;
+      const auto stiff_step = [&] {  // the step the walls' contact stiffness alone implies
+        real c = 0;
+        for (int k = 0; k < n; ++k) c += static_cast<real>(contacts(side[k])) / n;
+        return mis / (wall_k_ * std::max<real>(c, 1));
+      };
+      real move;  // outward
+      if (L.has_prev && L.prev_mis != mis) {
+        move = -mis * (u - L.prev_u) / (mis - L.prev_mis);  // secant on mismatch(u)
       } else {
-        index_t contacts = 0;
-        const Walls ws = walls();
-        for (index_t q = 0; q < p_->size(); ++q) {
-          real fx = 0, fy = 0, kx = 0, ky = 0;
-          Walls one = ws;
-          one.active = 1u << s;
-          add_wall_force(one, p_->x[q], p_->y[q], p_->radius[q], fx, fy, kx, ky);
-          contacts += (kx + ky) > 0;
-        }
-        move = outward * mis / (wall_k_ * std::max<index_t>(contacts, 1));
+        move = stiff_step();
       }
-      if (f != 0) {
-        has_prev[s] = true;
-        prev_pos[s] = w[s].position;
-        prev_mis[s] = mis;
-      }
+      if (!L.started) L.started = true, L.start_u = u;
+      L.has_prev = true;
+      L.prev_u = u;
+      L.prev_mis = mis;
       const real cap = 0.5 * mean_rest_;
-      w[s].position += std::clamp(move, -cap, cap);
+      move = std::clamp(move, -cap, cap);
+      // Safeguard, for an update from far off (|mismatch| > 5 % of the target): a secant step
+      // out of the bracket (a plateau of the force, as when a crack opens across the box and
+      // fluid pressure alone holds the halves against the walls), or a bracket that is not
+      // halving every two such updates, bisects instead. Only those far-off points make
+      // bracket ends: near the target the force is known only to ~1-5 % at a relaxation
+      // tolerance of 1e-6 (its ~contacts terms each err by up to tol k a, and the warm start
+      // carries history), and a bracket end set by noise would trap the search. There the
+      // plain secant goes on.
+      const real far = 0.05 * target;
+      if (std::fabs(mis) > far) {
+        // The mismatch falls as u grows: a step against its sign comes from a secant on
+        // noise. Take the small step the contact stiffness implies, the right way, instead.
+        if (move * mis < 0) move = std::clamp(stiff_step(), -cap, cap);
+        if (mis > 0) {
+          L.has_lo = true, L.lo = u;
+          if (L.has_hi && L.hi <= u) L.has_hi = false;  // noise: drop the contradicted end
+        } else {
+          L.has_hi = true, L.hi = u;
+          if (L.has_lo && L.lo >= u) L.has_lo = false;
+        }
+        if (L.has_lo && L.has_hi) {
+          const real width = L.hi - L.lo, next = u + move;
+          if (!(L.lo < next && next < L.hi) || (L.width2 > 0 && width > 0.5 * L.width2))
+            move = 0.5 * (L.lo + L.hi) - u;
+          L.width2 = L.width1;
+          L.width1 = width;
+        }
+      }
+      // Jacking: the force does not fall as the walls retreat (the lattice follows them,
+      // pushed apart by its loads), so no position carries the stress. Stop once the walls
+      // have retreated by two mean rest lengths in this call, still pushing too hard and
+      // never too softly, instead of walking them away (a strain of 2 a / box would unload
+      // any intact lattice many times over).
+      if (mis > far && !L.has_hi && u + move - L.start_u > 2 * mean_rest_) {
+        total.converged = false;
+        return total;
+      }
+      for (int k = 0; k < n; ++k) w[side[k]].position += outward(side[k]) * move;
     }
     if (ok) return total;
   }

@@ -339,12 +339,14 @@ constexpr std::string_view point_source_uniaxial = R"toml(# point-source-uniaxia
 # Fluid, storage and source as in point-source (beta = 4.5e-9 1/Pa, d = 1.5e-6 m,
 # alpha = 0.128, 2.5 Pa/s), with the cap at 40 MPa: the confinement sigma_x = 3.3 MPa has
 # to be overcome as well.
-# Known problem (issue 5): the small-stress member stops at step 186 (328 broken springs)
-# with "the servo walls did not settle", after ~10 min, and the large member then does not
-# run. In the avalanche the wall force jitters by ~1 % of its 1e9 N/m target between
-# relaxations at tolerance 1e-6 (~contacts * tolerance * k a), above the servo's 0.1 %;
-# the secant then steps on noise and walks both walls 55-115 m away from the lattice. A
-# bracketed search, or the relaxation 10x tighter, did not finish step 186 in 4-8 min.
+# Both walls of the pair servo on the mean of their two forces: a lopsided fracture's net
+# seepage force is carried as the difference. Both members end at step 180. Under the
+# small stress the pore pressure overcomes the remote stress soon after: the source reaches
+# its 40 MPa cap at step 185, and in step 186 the crack network is pushed apart across a
+# horizontal cut harder than 1 MPa can hold (hydraulic jacking; the box inflates by 7 %
+# over ~700 breaks), so no wall position carries the stress any more and a longer run
+# stops there with that diagnosis. Under 10 MPa the fracture is 415 m tall and 130 m wide
+# by step 185 (shape direction 100 deg, shape anisotropy 0.94).
 
 [scene]
 name = "point-source-uniaxial"
@@ -393,11 +395,11 @@ stress_x = 0.0                # side walls fixed
 
 [time]
 dt = 86400.0
-steps = 300                   # first failure ~step 100; the large-stress fracture spans 500 m by 300
+steps = 180                   # first failure ~step 100; the small member jacks at step 186
 
 [output]
-every = 25
-images = [150, 300]
+every = 20
+images = [150, 180]
 
 [sweep]
 key = "loading.stress_y"

@@ -491,25 +491,61 @@ std::string Simulation::coupling_instability_note() const {
          "Use a higher porosity, a more compressible fluid or a stiffer rock";
 }
 
-// Under gravity with an overburden (servo top wall), the upward seepage force summed over
-// the lattice equals the integral of P over the bottom face (P = 0 on top). Once it exceeds
-// the buoyant weight of the box plus the overburden, the pore pressure lifts the whole box
-// off its base (hydraulic jacking): no wall position carries the overburden any more.
+// Hydraulic jacking: the pore pressure pushes the lattice apart harder than the servo walls
+// may push back, so no wall position carries their stress.
+// - Under gravity with an overburden (servo top wall), the upward seepage force summed over
+//   the lattice equals the integral of P over the bottom face (P = 0 on top). Once it
+//   exceeds the buoyant weight of the box plus the overburden, the pore pressure lifts the
+//   whole box off its base.
+// - Between an opposing pair of servo walls (a remote stress on both sides), the seepage
+//   forces on the parts on either side of a cut push them apart by the integral of P over
+//   the cut. Once that reaches the walls' force, a cut that is broken through opens.
 std::string Simulation::jacking_note() const {
-  if (!grid_ || !scene_.gravity.enabled) return {};
-  const WallSpec& top = mechanics_->wall(WallSide::top);
-  if (!top.servo) return {};
+  if (!grid_) return {};
   const auto& p = lattice_.particles;
-  real up = 0;
-  for (index_t q = 0; q < p.size(); ++q) up += p.fext_y[q];
-  const real weight = -mechanics_->body_force().fy * static_cast<real>(p.size());
-  const real overburden = -top.stress * mechanics_->wall_length(WallSide::top);
-  if (up < 0.98 * (weight + overburden)) return {};
-  return "; the pore pressure lifts the whole box (hydraulic jacking): the upward seepage "
-         "force " + fmt("%.4g", up) + " N/m (the integral of P over the bottom) has reached "
-         "the buoyant weight plus the overburden, " + fmt("%.4g", weight + overburden) +
-         " N/m, i.e. the mean pore pressure on the base is at the lithostatic stress there. "
-         "Cap the source lower, or keep its pressure local (lower permeability)";
+  const index_t n = p.size();
+  if (scene_.gravity.enabled && mechanics_->wall(WallSide::top).servo &&
+      !mechanics_->wall(WallSide::bottom).servo) {
+    real up = 0;
+    for (index_t q = 0; q < n; ++q) up += p.fext_y[q];
+    const real weight = -mechanics_->body_force().fy * static_cast<real>(n);
+    const real overburden =
+        -mechanics_->wall(WallSide::top).stress * mechanics_->wall_length(WallSide::top);
+    if (up < 0.98 * (weight + overburden)) return {};
+    return "; the pore pressure lifts the whole box (hydraulic jacking): the upward seepage "
+           "force " + fmt("%.4g", up) + " N/m (the integral of P over the bottom) has reached "
+           "the buoyant weight plus the overburden, " + fmt("%.4g", weight + overburden) +
+           " N/m, i.e. the mean pore pressure on the base is at the lithostatic stress there. "
+           "Cap the source lower, or keep its pressure local (lower permeability)";
+  }
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto lo = static_cast<WallSide>(2 * axis), hi = static_cast<WallSide>(2 * axis + 1);
+    if (!mechanics_->wall(lo).servo || !mechanics_->wall(hi).servo) continue;
+    const std::vector<real>& c = axis == 0 ? p.x : p.y;
+    const std::vector<real>& f = axis == 0 ? p.fext_x : p.fext_y;
+    std::vector<index_t> order(static_cast<std::size_t>(n));
+    for (index_t q = 0; q < n; ++q) order[q] = q;
+    std::sort(order.begin(), order.end(), [&](index_t a, index_t b) { return c[a] < c[b]; });
+    real total = 0;
+    for (index_t q = 0; q < n; ++q) total += f[q];
+    // Over every cut between consecutive particles: the mean outward push on the two parts.
+    real below = 0, push = 0, at = 0;
+    for (index_t k = 0; k + 1 < n; ++k) {
+      below += f[order[k]];
+      const real apart = 0.5 * ((total - below) - below);
+      if (apart > push) push = apart, at = 0.5 * (c[order[k]] + c[order[k + 1]]);
+    }
+    const real hold = 0.5 * (-mechanics_->wall(lo).stress * mechanics_->wall_length(lo) -
+                             mechanics_->wall(hi).stress * mechanics_->wall_length(hi));
+    if (push < 0.98 * hold) continue;
+    return std::string("; the pore pressure pushes the box apart (hydraulic jacking): across ") +
+           (axis == 0 ? "x = " : "y = ") + fmt("%.4g", at) + " m the seepage forces push the two "
+           "sides apart by " + fmt("%.4g", push) + " N/m (the integral of P over that cut), "
+           "which has reached the servo walls' " + fmt("%.4g", hold) + " N/m: the pore "
+           "pressure there exceeds the remote stress, and a crack through that cut opens without "
+           "bound. Cap the source below the remote stress, or end the run before this step";
+  }
+  return {};
 }
 
 void Simulation::check_state() const {

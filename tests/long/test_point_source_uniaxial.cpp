@@ -1,12 +1,10 @@
 // point-source-uniaxial (the paper's Appendix B, Fig. II), the real two-member sweep: under
 // the large remote vertical stress the cracks line up with the stress axis (within 15
 // degrees, strongly anisotropic); under the small one the source region branches first.
-// In tests/long (label long, not in the default run): the small-stress member's avalanches
-// make the sweep take ~15-20 min on 2 loaded cores. Run on 14 Dec 2026 it FAILS: the small
-// member stops at step 186 (the servo walls do not settle; see the scene text).
-// Measured by hand with the same parameters: large stress at step 300: shape direction
-// 100.5 deg, shape anisotropy 0.96, 493 m tall, 145 m wide; small stress to step 181:
-// first breaks 4-24 m from the source, crack anisotropy 0.05, 515 x 459 m.
+// In tests/long (label long, not in the default run): ~2 min. Both members run 180 steps
+// (the small one jacks open at step 186, see the scene text). Measured on 17 Dec 2026:
+// large stress: shape direction 94.6 deg, shape anisotropy 0.92, 294 m tall, 95 m wide;
+// small stress: crack anisotropy 0.05, 475 x 459 m.
 #include <algorithm>
 #include <cmath>
 

@@ -13,21 +13,37 @@ namespace {
 
 using namespace hf;
 
-TEST(ServoWall, DeliversThePrescribedStressToTheInterior) {
+// A lattice of nx x ny discs (k = 1e9 N/m) with stiff walls at its four extents, relaxed
+// tightly (1e-11) and servoed to 1e-7.
+struct WalledLattice {
   LatticeSpec s;
-  s.nx = 40;
-  s.ny = 46;
-  s.stiffness = 1e9;
-  Lattice L = build_lattice(s);
-  MechanicsParams mp;
-  mp.tolerance = 1e-11;
-  mp.wall_stiffness = 1e10;
-  mp.servo_tolerance = 1e-7;
-  Mechanics m(L.particles, L.bonds, mp);
-  m.place_wall_at_extent(WallSide::left);
-  m.place_wall_at_extent(WallSide::right);
-  m.place_wall_at_extent(WallSide::bottom);
-  m.place_wall_at_extent(WallSide::top);
+  Lattice L;
+  Mechanics m;
+  static LatticeSpec spec(index_t nx, index_t ny) {
+    LatticeSpec s;
+    s.nx = nx;
+    s.ny = ny;
+    s.stiffness = 1e9;
+    return s;
+  }
+  static MechanicsParams params() {
+    MechanicsParams mp;
+    mp.tolerance = 1e-11;
+    mp.wall_stiffness = 1e10;
+    mp.servo_tolerance = 1e-7;
+    return mp;
+  }
+  WalledLattice(index_t nx, index_t ny)
+      : s(spec(nx, ny)), L(build_lattice(s)), m(L.particles, L.bonds, params()) {
+    for (auto side : {WallSide::left, WallSide::right, WallSide::bottom, WallSide::top})
+      m.place_wall_at_extent(side);
+  }
+};
+
+TEST(ServoWall, DeliversThePrescribedStressToTheInterior) {
+  WalledLattice box(40, 46);
+  const LatticeSpec& s = box.s;
+  Mechanics& m = box.m;
   const real s0 = -2e6;  // 2 MPa compressive (positive = extensional)
   WallSpec top = m.wall(WallSide::top);
   top.position += 0.3;  // start away from the lattice: the servo must find it
@@ -62,6 +78,32 @@ TEST(ServoWall, DeliversThePrescribedStressToTheInterior) {
   syy /= n, sxx /= n;
   EXPECT_NEAR(syy / expected, 1.0, 0.02);
   EXPECT_NEAR(sxx / syy, 1.0 / 3.0, 0.01);
+}
+
+TEST(ServoWall, AnOpposingPairCarriesTheStressAndTheNetLoadBetweenThem) {
+  // Bottom and top both servo at the same remote stress, and a net upward load on the
+  // lattice (as a lopsided fracture's seepage forces give): no position has each wall carry
+  // exactly sigma L, since the pair must also carry the load. The pair's gap is servoed on
+  // the mean of the two forces; the load shows as their difference, F_top - F_bottom = F.
+  WalledLattice box(30, 36);
+  Lattice& L = box.L;
+  Mechanics& m = box.m;
+  const real s0 = -2e6;
+  for (auto side : {WallSide::bottom, WallSide::top}) {
+    WallSpec w = m.wall(side);
+    w.servo = true;
+    w.stress = s0;
+    m.set_wall(side, w);
+  }
+  const real F = 0.2 * -s0 * m.wall_length(WallSide::top);  // upward, 20 % of a wall's force
+  const auto n = static_cast<real>(L.particles.size());
+  for (index_t q = 0; q < L.particles.size(); ++q) L.particles.fext_y[q] = F / n;
+  const RelaxReport r = m.relax();
+  ASSERT_TRUE(r.converged) << r.residual << " servo iterations " << r.servo_iterations;
+  const real ft = m.wall_force(WallSide::top), fb = m.wall_force(WallSide::bottom);
+  const real length = m.wall_length(WallSide::top);  // the deformed lattice's extent
+  EXPECT_NEAR(0.5 * (ft + fb) / length, -s0, 1e-6 * -s0);
+  EXPECT_NEAR((ft - fb) / F, 1.0, 1e-6);
 }
 
 TEST(MovingWalls, UniaxialLoadingStrainsTheLatticeAsPrescribed) {

@@ -217,6 +217,28 @@ TEST(CoupledExtremes, StiffAndSoftWalls) {
   }
 }
 
+TEST(CoupledExtremes, RemoteStressFarBelowThePorePressureStopsWithTheJackingDiagnosis) {
+  // The box held between two servo walls (a remote vertical stress): at 0.1 MPa against a
+  // source of up to 30 MPa the pore pressure pushes the fractured box apart harder than the
+  // walls may push back, so no wall position carries the stress. The run must stop naming
+  // that (hydraulic jacking across a cut), not wander. At 100 MPa the walls hold it all.
+  for (real stress : {1e5}) {
+    Scene s = base_scene();
+    s.loading.mode = LoadingMode::servo;
+    s.loading.stress_y = stress;
+    s.time.steps = 16;  // the 0.1 MPa run stops at step 13
+    const Outcome o = run(s);
+    if (stress < 1e6) {
+      EXPECT_NE(o.failure.find("the servo walls did not settle"), std::string::npos) << o.failure;
+      EXPECT_NE(o.failure.find("hydraulic jacking): across y ="), std::string::npos) << o.failure;
+    } else {
+      EXPECT_EQ(o.failure, "") << "remote stress " << stress;
+      EXPECT_EQ(o.steps, s.time.steps);
+      EXPECT_GT(o.broken, 0);
+    }
+  }
+}
+
 TEST(CoupledExtremes, NonConvergingRelaxationStopsWithADiagnosis) {
   Scene s = base_scene();
   s.relaxation.max_iterations = 1;

@@ -160,9 +160,12 @@ class Mechanics {
   real compute_forces();
   // Relax to equilibrium with the configured scheme (or `scheme`): walls, body force and the
   // particles' fext_x/fext_y (seepage forces) all act; fixed particles stay put. With servo
-  // walls, relaxations alternate with secant updates of the servo positions until each
-  // carries its stress (servo_tolerance). Non-convergence is reported (converged = false),
-  // never thrown: the caller decides.
+  // walls, relaxations alternate with safeguarded secant updates of the servo positions
+  // until each carries its stress (servo_tolerance); two opposing servo walls move together
+  // and carry the mean of their two stresses (a net load along their axis is the difference
+  // of their forces). Non-convergence is reported (converged = false), never thrown: the
+  // caller decides; that includes walls that retreat 2 mean rest lengths in one call and
+  // still push too hard (jacking: the lattice follows them).
   RelaxReport relax();
   RelaxReport relax(RelaxScheme scheme);
   // relax, break (single: the most over-stressed spring, batch: all over strength), relax,
