@@ -222,7 +222,7 @@ TEST(CoupledExtremes, RemoteStressFarBelowThePorePressureStopsWithTheJackingDiag
   // source of up to 30 MPa the pore pressure pushes the fractured box apart harder than the
   // walls may push back, so no wall position carries the stress. The run must stop naming
   // that (hydraulic jacking across a cut), not wander. At 100 MPa the walls hold it all.
-  for (real stress : {1e5}) {
+  for (real stress : {1e5, 1e8}) {
     Scene s = base_scene();
     s.loading.mode = LoadingMode::servo;
     s.loading.stress_y = stress;
