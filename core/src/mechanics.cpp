@@ -229,8 +229,7 @@ RelaxReport Mechanics::relax(RelaxScheme scheme) {
     bool has_lo = false, has_hi = false;
     real lo = 0, hi = 0;
     real width1 = 0, width2 = 0;  // the bracket's width one and two updates ago (0: none)
-    bool started = false;
-    real start_u = 0;  // u at this relax call's first update
+    real start_u = 0;  // u at this relax call's first update (set with has_prev)
   };
   std::array<Loop, 4> loops{};
   int nloops = 0;
@@ -311,7 +310,7 @@ RelaxReport Mechanics::relax(RelaxScheme scheme) {
       } else {
         move = stiff_step();
       }
-      if (!L.started) L.started = true, L.start_u = u;
+      if (!L.has_prev) L.start_u = u;
       L.has_prev = true;
       L.prev_u = u;
       L.prev_mis = mis;
