@@ -8,9 +8,14 @@ target_include_directories(hydrofrac_exec INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(hydrofrac_exec INTERFACE cxx_std_20)
 target_link_libraries(hydrofrac_exec INTERFACE TBB::tbb)
-# The kernels' `#pragma omp simd` loops (lockstep line sweeps) vectorise only with this flag;
-# it enables no OpenMP runtime.
-target_compile_options(hydrofrac_exec INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd>)
+# The kernels' loops vectorise only with these flags, and no result changes with them:
+# -fopenmp-simd honours `#pragma omp simd` (lockstep line sweeps) and enables no OpenMP
+# runtime; -fno-math-errno lets sqrt be a vector instruction; -fno-trapping-math lets GCC
+# if-convert the selects of a spring's force (broken bonds, zero length) and of the walls,
+# which it otherwise moves into branches it will not vectorise (the stencil force pass was
+# scalar without it). Neither reassociates or contracts arithmetic: the bits stay the same.
+target_compile_options(hydrofrac_exec INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd -fno-math-errno -fno-trapping-math>)
 
 add_library(hydrofrac_kernels INTERFACE)
 add_library(hydrofrac::kernels ALIAS hydrofrac_kernels)
