@@ -141,6 +141,9 @@ void check_sweeps(index_t nx, index_t ny, bool node_k, double h, double theta) {
     { ThreadCountGuard gd(2); x2 = fused_sweep<W>(th, s, vals, m, 5); }
     EXPECT_TRUE(same_bits(x1, x2)) << "1 vs 2 threads, direction " << dir;
     EXPECT_TRUE(same_bits(xs, x1)) << "Serial vs Threads, direction " << dir;
+    // The lockstep width (four-lane vectors for W = 4, 8, 16, scalar chains otherwise) does
+    // not change the bits either.
+    EXPECT_TRUE(same_bits(xs, fused_sweep<1>(Serial{}, s, vals, m, 3))) << "W vs 1, " << dir;
   }
 }
 

@@ -144,6 +144,8 @@ void check_all(index_t count, index_t length, bool columns, index_t pad, unsigne
   EXPECT_TRUE(same_bits(x1, x2)) << "1 and 2 threads differ";
   EXPECT_TRUE(same_bits(xs, x1)) << "Serial and Threads differ";
   EXPECT_TRUE(same_bits(xs, solve<W>(th, b, 1))) << "slot count changed the bits";
+  // Nor does the lockstep width (four-lane vectors for W = 4, 8, 16, 32 on rows).
+  EXPECT_TRUE(same_bits(xs, solve<1>(Serial{}, b, 5))) << "W and 1 differ";
 }
 
 TEST(ThomasLines, MatchesPivotingReferenceOnRows) {

@@ -17,6 +17,7 @@
 #include <type_traits>
 
 #include "hydrofrac/exec/exec.hpp"
+#include "hydrofrac/kernels/simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
@@ -328,10 +329,91 @@ inline void adi_rows_adjacent(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
   }
 }
 
+#if HF_SIMD4
+// The elimination and back substitution of adi_rows_separate for a full group of W = 4 G
+// double lines with unit element stride: G four-lane vectors (lane = line) as G independent
+// recurrences, each 4 x 4 block of the lines' scratch rows transposed in registers (and the
+// eliminated values transposed back into them). The lanes do adi_eliminate's arithmetic and
+// the same back substitution: the same bits. cw: line w's rh, ae, aw at cw + (3w + 0/1/2) len;
+// out: line w's element k at out[w * ls + k].
+template <int W>
+inline void adi_separate_solve_simd4(index_t len, double* __restrict cw, double* __restrict out,
+                                     std::ptrdiff_t ls) {
+  using simd4::d4;
+  static_assert(W % 4 == 0, "whole vectors of lines");
+  constexpr int G = W / 4;
+  const std::ptrdiff_t L = len, S = 3 * L;  // S: from one line's scratch to the next
+  d4 gp[G], dp[G];
+  auto eliminate = [&](int g, bool first, d4 rh, d4 ae, d4 aw, d4& c, d4& d) {
+    const d4 e = first ? d4{} + 1.0 : 1.0 + aw * gp[g];
+    const d4 r = first ? rh : rh + aw * dp[g];
+    const d4 inv = 1.0 / (e + ae);
+    c = ae * inv;
+    gp[g] = e * inv;
+    d = r * inv;
+    dp[g] = d;
+  };
+  auto rows = [&](const double* a, int g, index_t k, d4 (&v)[4]) {
+    simd4::load_transposed(a + 4 * g * S + k, S, v);
+  };
+  auto put = [&](double* a, std::ptrdiff_t stride, int g, index_t k, d4 (&v)[4]) {
+    simd4::store_transposed(a + 4 * g * stride + k, stride, v);
+  };
+  const index_t nb = len / 4 * 4;  // rows 0 .. nb-1 in 4 x 4 blocks, the rest by lanes
+  for (index_t k0 = 0; k0 < nb; k0 += 4) {
+    d4 rh[G][4], ae[G][4], aw[G][4], c[G][4], d[G][4];
+    for (int g = 0; g < G; ++g) {
+      rows(cw, g, k0, rh[g]);
+      rows(cw + L, g, k0, ae[g]);
+      rows(cw + 2 * L, g, k0, aw[g]);
+    }
+    for (int i = 0; i < 4; ++i)
+      for (int g = 0; g < G; ++g)
+        eliminate(g, k0 + i == 0, rh[g][i], ae[g][i], aw[g][i], c[g][i], d[g][i]);
+    for (int g = 0; g < G; ++g) {
+      put(cw + L, S, g, k0, c[g]);
+      put(cw, S, g, k0, d[g]);
+    }
+  }
+  for (index_t k = nb; k < len; ++k)
+    for (int g = 0; g < G; ++g) {
+      double* o = cw + 4 * g * S + k;
+      d4 c, d;
+      eliminate(g, k == 0, simd4::gather(o, S), simd4::gather(o + L, S),
+                simd4::gather(o + 2 * L, S), c, d);
+      simd4::scatter(o + L, S, c);
+      simd4::scatter(o, S, d);
+    }
+  // Back substitution, x_k = d_k + c_k x_(k+1), from the last row (x = d) down.
+  const index_t last = len - 1;
+  d4 xn[G];
+  for (int g = 0; g < G; ++g) xn[g] = dp[g];
+  for (index_t k = last; k >= nb; --k)
+    for (int g = 0; g < G; ++g) {
+      const double* o = cw + 4 * g * S + k;
+      if (k < last) xn[g] = simd4::gather(o, S) + simd4::gather(o + L, S) * xn[g];
+      simd4::scatter(out + 4 * g * ls + k, ls, xn[g]);
+    }
+  for (index_t k0 = nb - 4; k0 >= 0; k0 -= 4)
+    for (int g = 0; g < G; ++g) {
+      d4 d[4], c[4], x[4];
+      rows(cw, g, k0, d);
+      rows(cw + L, g, k0, c);
+      for (int i = 3; i >= 0; --i) {
+        if (k0 + i < last) xn[g] = d[i] + c[i] * xn[g];
+        x[i] = xn[g];
+      }
+      put(out, ls, g, k0, x);
+    }
+}
+#endif
+
 // Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in
 // one vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * len),
-// then the W recurrences in lockstep (independent chains hide the division's latency; no
-// `omp simd` across them: the lines are far apart, and forced vectors need gathers),
+// then the W recurrences in lockstep (independent chains hide the division's latency; for
+// double lines with W a multiple of 4, four-lane vectors over 4 x 4 blocks of the scratch
+// transposed in registers, adi_separate_solve_simd4: forced `omp simd` vectors over lines
+// this far apart would need gathers),
 // overwriting ae with the eliminated upper diagonal and rh with the eliminated rhs, then
 // the solution. Edge: the group holds the sweep's first or last line.
 template <int W, bool Edge, class T>
@@ -367,6 +449,14 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
     for (index_t k = 1; k < len - 1; ++k) one(k, no{}, no{});
     one(len - 1, no{}, yes{});
   }
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double> && W % 4 == 0) {
+    if (nw == W && es == 1) {
+      adi_separate_solve_simd4<W>(len, cw, s.p_out + static_cast<std::ptrdiff_t>(l0) * ls, ls);
+      return;
+    }
+  }
+#endif
   // Elimination, the W lines in lockstep.
   T gp[W];
   for (index_t w = 0; w < nw; ++w) {

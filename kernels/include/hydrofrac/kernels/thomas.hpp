@@ -9,13 +9,17 @@
 //     The eliminated right-hand side is kept in rhs, the eliminated upper diagonal in
 //     scratch (one value per unknown).
 //   separate lines (e.g. the rows of a row-major grid): W lines advance in lockstep as W
-//     independent recurrences (which hide the division's latency; no `omp simd` across them:
-//     forced vectors over far-apart lines need gathers, measured 2x slower).
+//     independent recurrences (which hide the division's latency). For double lines of unit
+//     element stride and W a multiple of 4, four lines are one vector (simd4.hpp), filled
+//     from 4 x 4 blocks transposed in registers (forced `omp simd` vectors over far-apart
+//     lines need gathers, measured 2x slower); otherwise scalar chains.
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 
 #include "hydrofrac/exec/exec.hpp"
+#include "hydrofrac/kernels/simd4.hpp"
 
 namespace hf {
 
@@ -96,6 +100,81 @@ inline void thomas_group(index_t nw_, index_t length, std::ptrdiff_t ls, std::pt
   }
 }
 
+#if HF_SIMD4
+// thomas_group for a full group of contiguous double lines, W = 4 G: G four-lane vectors
+// (lane = line) advance as G independent recurrences. Each 4 x 4 block (four lines, four
+// consecutive elements) is loaded row by row and transposed in registers, and the solution
+// transposed back; the lanes do thomas_group's arithmetic, so the bits are the same. The
+// scratch layout (c[k*W + w], d[(length + k)*W + w]) is thomas_group's.
+template <int W>
+inline void thomas_group_simd4(index_t length, std::ptrdiff_t ls, const double* __restrict lo,
+                               const double* __restrict di, const double* __restrict up,
+                               double* __restrict r, double* __restrict scratch) {
+  using simd4::d4;
+  static_assert(W % 4 == 0, "whole vectors of lines");
+  constexpr int G = W / 4;
+  double* __restrict cs = scratch;
+  double* __restrict ds = scratch + static_cast<std::ptrdiff_t>(length) * W;
+  d4 cp[G] = {}, dp[G] = {};
+  auto eliminate = [&](int g, index_t k, d4 l, d4 dg, d4 u, d4 rr) {
+    const d4 inv = 1.0 / (dg - l * cp[g]);
+    cp[g] = u * inv;
+    dp[g] = (rr - l * dp[g]) * inv;
+    simd4::store(cs + k * W + 4 * g, cp[g]);
+    simd4::store(ds + k * W + 4 * g, dp[g]);
+  };
+  auto block = [&](const double* a, int g, index_t k, d4 (&v)[4]) {
+    simd4::load_transposed(a + 4 * g * ls + k, ls, v);
+  };
+  constexpr index_t ahead = 64;
+  const index_t nb = length / 4 * 4;  // elements 0 .. nb-1 in 4 x 4 blocks, the rest by lanes
+  for (index_t k0 = 0; k0 < nb; k0 += 4) {
+    if ((k0 & 7) == 0 && k0 + ahead < length)
+      for (index_t w = 0; w < W; ++w) {
+        const std::ptrdiff_t o = w * ls + k0 + ahead;
+        prefetch(lo + o);
+        prefetch(di + o);
+        prefetch(up + o);
+        prefetch(r + o);
+      }
+    d4 l[G][4], dg[G][4], u[G][4], rr[G][4];
+    for (int g = 0; g < G; ++g) {
+      block(lo, g, k0, l[g]);
+      block(di, g, k0, dg[g]);
+      block(up, g, k0, u[g]);
+      block(r, g, k0, rr[g]);
+      if (k0 == 0) l[g][0] = d4{};  // the first row has no lower entry
+    }
+    for (int i = 0; i < 4; ++i)
+      for (int g = 0; g < G; ++g) eliminate(g, k0 + i, l[g][i], dg[g][i], u[g][i], rr[g][i]);
+  }
+  for (index_t k = nb; k < length; ++k)
+    for (int g = 0; g < G; ++g) {
+      const std::ptrdiff_t o = 4 * g * ls + k;
+      const d4 l = k == 0 ? d4{} : simd4::gather(lo + o, ls);
+      eliminate(g, k, l, simd4::gather(di + o, ls), simd4::gather(up + o, ls),
+                simd4::gather(r + o, ls));
+    }
+  // Back substitution, x_k = d_k - c_k x_(k+1), from the last row (x = d) down.
+  const index_t last = length - 1;
+  d4 xn[G];
+  for (int g = 0; g < G; ++g) xn[g] = dp[g];
+  auto solution = [&](int g, index_t k) {
+    const std::ptrdiff_t o = k * W + 4 * g;
+    if (k < last) xn[g] = simd4::load(ds + o) - simd4::load(cs + o) * xn[g];
+    return xn[g];
+  };
+  for (index_t k = last; k >= nb; --k)
+    for (int g = 0; g < G; ++g) simd4::scatter(r + 4 * g * ls + k, ls, solution(g, k));
+  for (index_t k0 = nb - 4; k0 >= 0; k0 -= 4)
+    for (int g = 0; g < G; ++g) {
+      d4 x[4];
+      for (int i = 3; i >= 0; --i) x[i] = solution(g, k0 + i);
+      simd4::store_transposed(r + 4 * g * ls + k0, ls, x);
+    }
+}
+#endif
+
 // Adjacent lines: `nw` lines (line w at element offset w), eliminated row by row; c holds
 // nw * length values (c[k*nw + w]), the eliminated rhs stays in r.
 template <class T>
@@ -161,6 +240,14 @@ inline void thomas_lines(index_t count, index_t length, std::ptrdiff_t line_stri
     const T* di = diag + base;
     const T* up = upper + base;
     T* r = rhs + base;
+#if HF_SIMD4
+    if constexpr (std::is_same_v<T, double> && W % 4 == 0) {
+      if (elem_stride == 1 && nw == W) {
+        detail::thomas_group_simd4<W>(length, line_stride, lo, di, up, r, scratch);
+        continue;
+      }
+    }
+#endif
     if (elem_stride == 1 && nw == W)
       detail::thomas_group<W, true, true>(W, length, line_stride, 1, lo, di, up, r, scratch);
     else if (elem_stride == 1)
