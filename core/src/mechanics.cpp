@@ -285,7 +285,7 @@ RelaxReport Mechanics::relax(RelaxScheme scheme) {
       real f[2] = {0, 0}, mis = 0, target = 0;
       for (int k = 0; k < n; ++k) {
         const auto ws = static_cast<WallSide>(side[k]);
-        const real t = -w[side[k]].stress * wall_length(ws);  // inward push [N/m]
+        const real t = servo_target(ws);  // inward push [N/m]
         f[k] = wall_force(ws);
         mis += (f[k] - t) / n;  // > 0: pushes too hard, move outward
         target += t / n;

@@ -509,8 +509,7 @@ std::string Simulation::jacking_note() const {
     real up = 0;
     for (index_t q = 0; q < n; ++q) up += p.fext_y[q];
     const real weight = -mechanics_->body_force().fy * static_cast<real>(n);
-    const real overburden =
-        -mechanics_->wall(WallSide::top).stress * mechanics_->wall_length(WallSide::top);
+    const real overburden = mechanics_->servo_target(WallSide::top);
     if (up < 0.98 * (weight + overburden)) return {};
     return "; the pore pressure lifts the whole box (hydraulic jacking): the upward seepage "
            "force " + fmt("%.4g", up) + " N/m (the integral of P over the bottom) has reached "
@@ -535,8 +534,7 @@ std::string Simulation::jacking_note() const {
       const real apart = 0.5 * ((total - below) - below);
       if (apart > push) push = apart, at = 0.5 * (c[order[k]] + c[order[k + 1]]);
     }
-    const real hold = 0.5 * (-mechanics_->wall(lo).stress * mechanics_->wall_length(lo) -
-                             mechanics_->wall(hi).stress * mechanics_->wall_length(hi));
+    const real hold = 0.5 * (mechanics_->servo_target(lo) + mechanics_->servo_target(hi));
     if (push < 0.98 * hold) continue;
     return std::string("; the pore pressure pushes the box apart (hydraulic jacking): across ") +
            (axis == 0 ? "x = " : "y = ") + fmt("%.4g", at) + " m the seepage forces push the two "

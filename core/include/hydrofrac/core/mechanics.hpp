@@ -187,6 +187,8 @@ class Mechanics {
   real wall_force(WallSide side) const;
   // Length of lattice along a wall (the extent of the discs across the other axis) [m].
   real wall_length(WallSide side) const;
+  // The inward force a servo wall is held at: -stress * wall_length [N/m] (> 0 pushing in).
+  real servo_target(WallSide side) const { return -wall(side).stress * wall_length(side); }
 
   MechanicsState state() const;
   void set_state(const MechanicsState& s);
