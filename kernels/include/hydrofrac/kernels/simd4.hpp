@@ -2,9 +2,10 @@
 // line per lane), where the data of each line is contiguous and the lanes are far apart: a
 // 4 x 4 block of four lines is loaded row by row and transposed in registers, instead of
 // gathered. GCC and Clang vector extensions, where the target has AVX (one register per
-// vector; -march=native here). Arithmetic on a vector is that of each lane, written in the scalar
-// code's order (GCC forms the same fused multiply-adds in both, after vectorising; nothing
-// is reassociated), so the users give the scalar code's bits: their tests compare them.
+// vector; -march=native here). Arithmetic on a vector is that of each lane, written in the
+// scalar code's order (GCC forms the same fused multiply-adds in both, after vectorising;
+// nothing is reassociated), so the users give the scalar code's bits: their tests compare
+// them.
 // Elsewhere (other compilers, targets without AVX) HF_SIMD4 is 0 and the users take their
 // scalar code.
 #pragma once

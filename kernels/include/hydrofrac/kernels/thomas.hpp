@@ -45,6 +45,23 @@ inline void prefetch(const T* p) {
 #endif
 }
 
+// Separate lines' prefetch: at every 8th element k, element k + 64 of each of the nw lines'
+// four arrays (while that is inside the line).
+template <class T>
+inline void prefetch_lines_ahead(index_t k, index_t length, index_t nw, std::ptrdiff_t ls,
+                                 std::ptrdiff_t es, const T* lo, const T* di, const T* up,
+                                 const T* r) {
+  constexpr index_t ahead = 64;
+  if ((k & 7) != 0 || k + ahead >= length) return;
+  for (index_t w = 0; w < nw; ++w) {
+    const std::ptrdiff_t o = w * ls + (k + ahead) * es;
+    prefetch(lo + o);
+    prefetch(di + o);
+    prefetch(up + o);
+    prefetch(r + o);
+  }
+}
+
 // Separate lines: W in lockstep, each line's arrays prefetched 64 elements ahead (the
 // hardware prefetcher does not keep up with 4W streams: measured 20 % faster at 4096^2).
 // scratch: eliminated upper diagonal c[k*W + w], then
@@ -62,17 +79,9 @@ inline void thomas_group(index_t nw_, index_t length, std::ptrdiff_t ls, std::pt
     const std::ptrdiff_t o = w * ls;
     thomas_eliminate(T(0), di[o], up[o], r[o], T(0), T(0), scratch[w], dd[w]);
   }
-  constexpr index_t ahead = 64;
   for (index_t k = 1; k < length; ++k) {
     const std::ptrdiff_t ok = k * es;
-    if ((k & 7) == 0 && k + ahead < length)
-      for (index_t w = 0; w < nw; ++w) {
-        const std::ptrdiff_t o = w * ls + (k + ahead) * es;
-        prefetch(lo + o);
-        prefetch(di + o);
-        prefetch(up + o);
-        prefetch(r + o);
-      }
+    prefetch_lines_ahead(k, length, nw, ls, es, lo, di, up, r);
     T* __restrict c = scratch + static_cast<std::ptrdiff_t>(k) * W;
     const T* __restrict cp = scratch + static_cast<std::ptrdiff_t>(k - 1) * W;
     T* __restrict d = dd + static_cast<std::ptrdiff_t>(k) * W;
@@ -126,17 +135,9 @@ inline void thomas_group_simd4(index_t length, std::ptrdiff_t ls, const double* 
   auto block = [&](const double* a, int g, index_t k, d4 (&v)[4]) {
     simd4::load_transposed(a + 4 * g * ls + k, ls, v);
   };
-  constexpr index_t ahead = 64;
   const index_t nb = length / 4 * 4;  // elements 0 .. nb-1 in 4 x 4 blocks, the rest by lanes
   for (index_t k0 = 0; k0 < nb; k0 += 4) {
-    if ((k0 & 7) == 0 && k0 + ahead < length)
-      for (index_t w = 0; w < W; ++w) {
-        const std::ptrdiff_t o = w * ls + k0 + ahead;
-        prefetch(lo + o);
-        prefetch(di + o);
-        prefetch(up + o);
-        prefetch(r + o);
-      }
+    prefetch_lines_ahead(k0, length, W, ls, 1, lo, di, up, r);
     d4 l[G][4], dg[G][4], u[G][4], rr[G][4];
     for (int g = 0; g < G; ++g) {
       block(lo, g, k0, l[g]);
