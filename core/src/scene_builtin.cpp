@@ -527,75 +527,48 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # by E * 1e-7 = 8 kPa per step.
 # The source rises by 2 Pa/s = 173 kPa per step. The hoop tension around it, a fraction
 # 0.4-0.7 of the source pressure, beats sigma_h + sigma_t (7.4 + 4...10 MPa) long before
-# sigma_v + sigma_t (22 + 4...10 MPa): only vertical cracks (broken horizontal springs)
-# start at the source, and they rise because sigma_h falls upwards and with the extension.
+# sigma_v + sigma_t (22 + 4...10 MPa): only vertical cracks start at the source, and they
+# rise because sigma_h falls upwards and with the extension.
 # Diffusion as in point-source: alpha = 2.28.
 #
 # Why the source stops at 30 MPa: with P = 0 on top the upward seepage force summed over
 # the lattice is the integral of P over the bottom face; once it reaches the buoyant weight
 # plus the overburden (1.47e10 + 0.74e10 N/m) the fluid lifts the whole box off its base
 # (hydraulic jacking) and no top-wall position carries the overburden. With a 40 MPa cap
-# that happened at step 266 (the run stopped: "servo walls did not settle"); at 30 MPa the
-# seepage force levels off near 2.0e10 N/m.
-# Why breaking = "batch": the overburden keeps the inclined springs in compression, so only
-# horizontal springs break and a vertical crack is a staircase of them, one per row, each
-# a/2 left or right of the one below. In "single" mode the most stressed candidate is the
-# one that continues the staircase in the direction it took first, and the crack runs along
-# the lattice's 30-degree line (measured 23-25 degrees off vertical, seeds 1 and 2). Batch
-# breaks every over-stressed spring of an avalanche at once, both candidates of a tip, and
-# the staircase stays vertical on average.
-# Why flush_sides: without it only every other row touches a side wall (the rows are
-# staggered by a/2), and the free edge particles in between are held by nothing laterally.
+# (rows lattice, 13 December) that happened at step 266 (the run stopped: "servo walls did
+# not settle"); at 30 MPa the seepage force levels off near 1.8e10 N/m (seed 1).
+# Why orientation = "columns" (bonds at 90 and +-30 degrees): in the paper's rows lattice
+# (bonds at 0 and +-60 degrees) the overburden keeps the inclined springs in compression, so
+# a vertical crack is a staircase of broken horizontal springs, one per row, each a/2 left or
+# right of the one below, and the staircase easily keeps to one side: the crack then runs
+# along the lattice's 60-degree line, 30 degrees off vertical. In the columns lattice the
+# crack between two columns is a straight vertical path (the +-30 degree springs across it).
+# Measured on 17 December, rows lattice, everything else as here, 1000 steps: none of seeds
+# 1-6 passes (the set 20-23 degrees off vertical, 1.6-1.9 times taller than wide).
+# Why breaking = "batch": in "single" mode the most stressed candidate of a tip is the one
+# that continues the path in the direction it took first, and the crack runs along a
+# 30-degree line; batch breaks every over-stressed spring of an avalanche at once, both
+# candidates of a tip, and the path stays vertical on average.
+# Why flush_sides: in the rows lattice only every other row touches a side wall otherwise
+# (the rows are staggered by a/2); the columns lattice's sides are straight already.
 #
-# Measured (seed 1): the first springs break at the source at step 70 (12.1 MPa); the
-# fracture rises in episodes (550 m by step 450, 615 m by 700, 753 m by 1000; 328 broken
-# springs, 62 episodes), its cracks vertical (principal direction 91.0 deg) and the set
-# 11.3 degrees off vertical, 753 m x 255 m: 2.95 times taller than wide, just short of the
-# 3 of issue 5 (test still disabled). Beyond ~1000 steps the top-right corner breaks (step
-# 1009: the top row's end particle is one of those that fall a/2 short of the side wall).
-# The pattern is fragile: a +-30 % disorder, a 25 MPa cap or grain 1.6e-6 m each give a
-# straight crack along the lattice's 30-degree line to a top corner, as does extension at
-# 2e-7 per step; seed 3 is vertical (94 deg) and 2.8x at step 700.
-# The columns lattice (issue 5: [lattice] orientation = "columns", bonds at 90 and +-30
-# degrees, so a crack between two columns is straight and vertical), everything else as
-# here, 1000 steps, measured (analyze: crack principal direction, set direction, height x
-# width; 1.5-3.5 min each at --threads 1):
-#   seed 1, batch:  94.7 deg, set 99.4 deg, 745 m x 338 m = 2.2x (a vertical stem left of
-#                   the source, side branches at its foot widen the set)
-#   seed 2, batch:  93.2 deg, set 90.4 deg, 740 m x 269 m = 2.76x (vertical, zig-zagging
-#                   between legs 30 degrees either side of the vertical)
-#   seed 1, single: 97.0 deg, set 117.5 deg, 720 m x 424 m (runs up-left 30 deg off vertical)
-#   seed 1, batch, +-40 % disorder at 6.67 MPa (the weakest spring kept at 4 MPa): one
-#                   branch dead straight and vertical between two columns, another straight
-#                   along the 30-degree lattice line to the right wall (set 33 deg)
-#   seed 1, batch, +-50 % at 8 MPa: set 127 deg (37 deg off vertical)
-#   seed 1, batch, +-30 % at 10 MPa: nothing breaks (the source cap is below the strength)
-#   seed 2, batch, 1500 steps: from ~step 1000 the top, in tension after 1e-4 of extension,
-#                   fails across the box (1131 springs) and the servo top wall stops the run
-#   seed 1, batch, depth 1000 m: set 111.9 deg, 515 m x 260 m (rises slower, up-left)
-#   source capped at 34 MPa (no jacking in the columns lattice by step 1000; the rows
-#   lattice jacks at step 430 with it), batch:
-#     seed 2:       95.4 deg, set 92.1 deg, 745 m x 199 m = 3.74x: passes the test
-#     seed 1:       83.8 deg, set 40.8 deg, 555 m x 580 m (along the 30-degree line, right)
-#     seed 3:       83.3 deg, set 70.1 deg, 750 m x 338 m = 2.2x
-#     seed 4:       95.3 deg, set 101.4 deg, 775 m x 234 m = 3.31x: passes
-#     seed 5:       94.6 deg, set 115.2 deg, 790 m x 416 m = 1.9x
-# So the turned lattice makes the vertical crack a straight path, but not the only easy
-# one: with only the +-30 degree springs in tension a crack can also run straight along the
-# hexagonal cells' edges at 30 degrees either side of the vertical (all +30 or all -30
-# springs), the columns lattice's version of the rows lattice's 30-degree staircase. The
-# set stays vertical within 15 degrees for seeds 1 and 2 at 30 MPa (better than the rows
-# lattice's 11.3 deg and fragile), but its height, capped near 750 m by when the top fails,
-# is less than 3 times its width in both; at 34 MPa two seeds of five pass. Not robust, so
-# the built-in scene keeps orientation = "rows" (its 2.95x is the closer) and the test
-# stays disabled.
-# Tried since, rows lattice, 1000 steps unless said: a source radius of 15 m (one node)
-# leans 25 deg and reaches the top, 1.7x (seeds 1, 2); half the extension rate over 2000
-# steps rises slower and leans more (2.7x at step 1000, 2.0x at 2000, seed 1; seed 2 2.1x at
-# step 1000); a drained base (gravity-compression's) at a 30-50 MPa source: by step 700 the
-# breaks span the box (1.0-1.4x, seeds 1, 2); the gravity-compression setup with extension
-# instead (100 m depth, alpha = 0.14, +-40 %, 350 steps) grows a broad fan, 1.3-2.4x, in
-# both lattices (and 2 of 6 runs stop: cg does not converge in an avalanche).
+# Measured (seed 1, 17 December build): the first springs break at the source at step 131
+# (22.6 MPa); the fracture rises in 32 episodes, 290 m x 139 m by step 400, 675 m x 165 m by
+# step 700, 745 m x 165 m by step 1000 (297 broken springs): cracks at 93.9 deg, the set at
+# 94.5 deg, 4.5 times taller than wide. Seeds 1-12 (tests/long/
+# test_gravity_extension_seeds.cpp): seeds 1, 2, 7, 10 and 12 pass every check of issue 5
+# (3.4-4.5x, the set within 11 deg of vertical); in the others the crack steps sideways from
+# one column boundary to the next, en echelon, near the source and the set leans 17-44 deg
+# (seeds 3, 5, 6, 8, 9, 11), or it is vertical but 2.7x (seed 4). The pattern is as fragile
+# to parameters as to the seed: a grain diameter of 2.4e-6 m passes 5 of seeds 1-12 too
+# (1, 2, 4, 7, 9), a source radius of 20 m, the box 750 m deep or a source rate of 1.5 Pa/s
+# pass 2 of seeds 1-6; disorder
+# spreads of 0.4 and 0.8 pass 1 and 0 of seeds 1-4 (0.4: straight 30-degree lines; 0.8: a
+# broad fan); twice the extension rate fails the top across the box by step ~900.
+# Earlier trials (before the servo walls' change of 17 December, other bits): a source radius
+# of 15 m leans 25 deg (rows); half the extension rate over 2000 steps rises slower and leans
+# more; a drained base at a 30-50 MPa source breaks across the box by step 700; the
+# gravity-compression setup with extension grows a broad fan.
 
 [scene]
 name = "gravity-extension"
@@ -611,9 +584,10 @@ tensile_strength = 1e7        # [Pa]
 disorder = "uniform"
 disorder_spread = 0.6
 seed = 1
+orientation = "columns"       # see above: a vertical crack is a straight path between columns
 
 [breaking]
-mode = "batch"                # see above: single mode follows the lattice's 30-degree line
+mode = "batch"                # see above: single mode follows a 30-degree line
 
 [relaxation]
 scheme = "cg"                 # ~1-3 steps/s at nx = 100 (sor is ~20x slower in avalanches)
@@ -656,7 +630,7 @@ flush_sides = true            # every row touches the side walls (see above)
 
 [time]
 dt = 86400.0
-steps = 1000                  # the crack stops rising near 750 m; the top corner breaks at 1009
+steps = 1000                  # the crack stops rising near 750 m (seed 1: 745 m)
 
 [output]
 every = 100

@@ -10,10 +10,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
 #include "hydrofrac/core/io/h5_file.hpp"
+#include "hydrofrac/core/scene/scene_io.hpp"
 #include "scene_run.hpp"
 
 namespace gscene {
@@ -40,6 +42,37 @@ inline fs::path run_scene(const std::string& scene, const std::string& tag,
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd << "\nsee " << (run_root() / (tag + ".log"));
   return dir;
+}
+
+// Runs built-in scene `name` with its strength-disorder seed (the text's `seed = 1` line) set
+// to `seed`, from a copy of its text under the run root; returns the run directory.
+inline fs::path run_builtin_seed(const std::string& name, int seed, const std::string& args = "") {
+  const std::string text(hf::builtin_scene_text(name));
+  const std::regex seed_line("\nseed = 1\n");
+  EXPECT_TRUE(std::regex_search(text, seed_line)) << name << " has no 'seed = 1' line";
+  std::string tag = name + "_seed" + std::to_string(seed);
+  std::replace(tag.begin(), tag.end(), '-', '_');
+  const fs::path file = run_root() / (tag + ".toml");
+  std::ofstream(file) << std::regex_replace(text, seed_line, "\nseed = " + std::to_string(seed) + "\n");
+  return run_scene(file.string(), tag, args);
+}
+
+// A seed study: built-in scene `name` run over seeds 1..n (run_builtin_seed, no pictures);
+// check(dir) returns what fails, "" when the run passes. The report has a line per seed.
+struct SeedStudy {
+  int pass = 0;
+  std::string report;
+};
+template <class Check>
+SeedStudy run_seed_study(const std::string& name, int n, Check check) {
+  SeedStudy s;
+  for (int seed = 1; seed <= n; ++seed) {
+    const std::string failures = check(run_builtin_seed(name, seed, "--no-images"));
+    s.pass += failures.empty();
+    s.report += "seed " + std::to_string(seed) + ": " + (failures.empty() ? "pass\n" : failures);
+  }
+  s.report += std::to_string(s.pass) + " of " + std::to_string(n) + " seeds pass\n";
+  return s;
 }
 
 // Snapshot files of a run, in step order.

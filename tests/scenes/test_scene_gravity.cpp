@@ -7,32 +7,22 @@
 
 #include "conjugate_sets.hpp"
 #include "gscene_run.hpp"
+#include "vertical_set.hpp"
 
 namespace {
 
 using namespace gscene;
 
-// DISABLED: not yet met. Measured at step 1000 (batch breaking, the source capped below the
-// jacking limit, every row touching the side walls): 11.3 deg from vertical, 2.95x taller
-// than wide (3x asked), and fragile to small parameter changes. The columns lattice
-// ([lattice] orientation = "columns") keeps it vertical within 15 deg on seeds 1 and 2 but
-// not 3x either (2.2x, 2.76x); with a 34 MPa source two seeds of five pass. See the scene.
-TEST(SceneGravity, DISABLED_ExtensionGrowsOneVerticalFractureFromTheBottomSource) {
+// Measured (seed 1, columns lattice, 1000 steps): 297 broken springs, cracks at 93.9 deg, the
+// set at 94.5 deg, 745 m x 165 m (4.5x) from the source up. Five of seeds 1-12 pass
+// (tests/long/test_gravity_extension_seeds.cpp): like gravity-compression's below, this test
+// holds for this build's bits, not for any seed.
+TEST(SceneGravity, ExtensionGrowsOneVerticalFractureFromTheBottomSource) {
   const auto dir = run_scene("gravity-extension", "gravity_extension", "--no-images");
-  const std::string j = analyze(dir);
-  const double broken = json_number(j, "broken_springs");
-  ASSERT_GT(broken, 20) << j;
-  const double width = json_number(j, "width"), height = json_number(j, "height");
-  const double ymin = json_number(j, "ymin");
-  const double shape_dir = json_number(j, "shape_direction_deg");
-  const double crack_dir = json_number(j, "principal_direction_deg");
-  const double H = 1000;  // the scene's box height [m]
-  EXPECT_LT(ymin, 0.1 * H) << "the set starts at the bottom source\n" << j;
-  EXPECT_GT(height, 0.3 * H) << "it rises\n" << j;
-  EXPECT_GE(height, 3 * width) << "taller than wide by 3x\n" << j;
-  EXPECT_NEAR(shape_dir, 90, 15) << "the set is vertical within 15 deg\n" << j;
-  EXPECT_NEAR(crack_dir, 90, 15) << "its cracks are vertical within 15 deg\n" << j;
-  EXPECT_LE(json_number(j, "largest_cluster"), broken);
+  const VerticalSet v = measure_vertical_set(dir);
+  EXPECT_EQ(vertical_set_failures(v, 1000), "")
+      << v.broken << " broken, cracks at " << v.crack_deg << " deg, the set at " << v.shape_deg
+      << " deg, " << v.height << " m x " << v.width << " m from y = " << v.ymin;
 }
 
 // Measured (seed 1, 350 steps): left 86 breaks along 118.2 deg (anisotropy 0.77), right 83
