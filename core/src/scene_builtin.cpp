@@ -558,13 +558,14 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # 94.5 deg, 4.5 times taller than wide. Seeds 1-12 (tests/long/
 # test_gravity_extension_seeds.cpp): seeds 1, 2, 7, 10 and 12 pass every check of issue 5
 # (3.4-4.5x, the set within 11 deg of vertical); in the others the crack steps sideways from
-# one column boundary to the next, en echelon, near the source and the set leans 17-44 deg
+# one column boundary to the next, en echelon, near the source and the set leans 20-44 deg
 # (seeds 3, 5, 6, 8, 9, 11), or it is vertical but 2.7x (seed 4). The pattern is as fragile
 # to parameters as to the seed: a grain diameter of 2.4e-6 m passes 5 of seeds 1-12 too
-# (1, 2, 4, 7, 9), a source radius of 20 m, the box 750 m deep or a source rate of 1.5 Pa/s
-# pass 2 of seeds 1-6; disorder
-# spreads of 0.4 and 0.8 pass 1 and 0 of seeds 1-4 (0.4: straight 30-degree lines; 0.8: a
-# broad fan); twice the extension rate fails the top across the box by step ~900.
+# (1, 2, 4, 7, 9); a source radius of 20 m, the box 750 m deep or a source rate of 1.5 Pa/s
+# pass 2 of seeds 1-6, a source radius of 50 m 1 of 6; disorder spreads of 0.4 and 0.8 pass
+# 1 and 0 of seeds 1-4 (0.4: straight 30-degree lines; 0.8: a broad fan); a fluid grid as fine as the lattice (grid_ratio = 1) passes 1 of seeds 1-6, and
+# two of them break across the box; 1.5 or 2 times the extension rate fails the top across
+# the box before step 1000.
 # Earlier trials (before the servo walls' change of 17 December, other bits): a source radius
 # of 15 m leans 25 deg (rows); half the extension rate over 2000 steps rises slower and leans
 # more; a drained base at a 30-50 MPa source breaks across the box by step 700; the

@@ -3,7 +3,7 @@
 // tests/long (label long, not in the default run): 12 runs of ~20-40 s.
 // Measured (17 December, columns lattice): seeds 1, 2, 7, 10 and 12 pass every check (3.4-4.5x,
 // the set within 11 deg of vertical); in 3, 5, 6, 8, 9 and 11 the crack steps sideways from
-// one column boundary to the next near the source and the set leans 17-44 deg; seed 4 is
+// one column boundary to the next near the source and the set leans 20-44 deg; seed 4 is
 // vertical but 2.7x. Five of twelve: the scene is not robust yet (issue 5 stays open); this
 // test keeps that rate from falling.
 #include <string>
