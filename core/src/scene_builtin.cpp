@@ -549,8 +549,11 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # that continues the path in the direction it took first, and the crack runs along a
 # 30-degree line; batch breaks every over-stressed spring of an avalanche at once, both
 # candidates of a tip, and the path stays vertical on average.
-# Why flush_sides: in the rows lattice only every other row touches a side wall otherwise
-# (the rows are staggered by a/2); the columns lattice's sides are straight already.
+# Why flush_sides: the columns are staggered by a/2, so without it only every other column
+# touches the bottom wall (and the servo top wall), and the source sits among bottom
+# particles held by nothing vertically; with it every column's end particle reaches the
+# wall (its contact radius grows by a/2). Measured without it, seeds 1-6: none passes (the
+# set within 13 deg of vertical in four, but side branches make it 1.7-3.0x).
 #
 # Measured (seed 1, 17 December build): the first springs break at the source at step 131
 # (22.6 MPa); the fracture rises in 32 episodes, 290 m x 139 m by step 400, 675 m x 165 m by
@@ -627,7 +630,7 @@ settle_steps = 20             # settle with fixed walls before extension and inj
 [loading]
 mode = "extension"
 strain_rate = 1.1574074074074074e-12   # [1/s] 1e-7 per day-step
-flush_sides = true            # every row touches the side walls (see above)
+flush_sides = true            # every column touches the bottom and top walls (see above)
 
 [time]
 dt = 86400.0
@@ -729,7 +732,7 @@ settle_steps = 20
 [loading]
 mode = "compression"
 strain_rate = 4.6296296296296294e-12   # [1/s] 4e-7 per day-step
-flush_sides = true            # every row touches the side walls (see gravity-extension)
+flush_sides = true            # every row touches the side walls (the rows are staggered by a/2)
 
 [time]
 dt = 86400.0
