@@ -536,7 +536,7 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # plus the overburden (1.47e10 + 0.74e10 N/m) the fluid lifts the whole box off its base
 # (hydraulic jacking) and no top-wall position carries the overburden. With a 40 MPa cap
 # (rows lattice, 13 December) that happened at step 266 (the run stopped: "servo walls did
-# not settle"); at 30 MPa the seepage force levels off near 1.8e10 N/m (seed 1).
+# not settle"); at 30 MPa it is 1.8e10 N/m at step 1000 (seed 1).
 # Why orientation = "columns" (bonds at 90 and +-30 degrees): in the paper's rows lattice
 # (bonds at 0 and +-60 degrees) the overburden keeps the inclined springs in compression, so
 # a vertical crack is a staircase of broken horizontal springs, one per row, each a/2 left or
@@ -566,9 +566,9 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # to parameters as to the seed: a grain diameter of 2.4e-6 m passes 5 of seeds 1-12 too
 # (1, 2, 4, 7, 9); a source radius of 20 m, the box 750 m deep or a source rate of 1.5 Pa/s
 # pass 2 of seeds 1-6, a source radius of 50 m 1 of 6; disorder spreads of 0.4 and 0.8 pass
-# 1 and 0 of seeds 1-4 (0.4: straight 30-degree lines; 0.8: a broad fan); a fluid grid as fine as the lattice (grid_ratio = 1) passes 1 of seeds 1-6, and
-# two of them break across the box; 1.5 or 2 times the extension rate fails the top across
-# the box before step 1000.
+# 1 and 0 of seeds 1-4 (0.4: straight 30-degree lines; 0.8: a broad fan); a fluid grid as
+# fine as the lattice (grid_ratio = 1) passes 1 of seeds 1-6, and two of them break across
+# the box; 1.5 or 2 times the extension rate fails the top across the box before step 1000.
 # Earlier trials (before the servo walls' change of 17 December, other bits): a source radius
 # of 15 m leans 25 deg (rows); half the extension rate over 2000 steps rises slower and leans
 # more; a drained base at a 30-50 MPa source breaks across the box by step 700; the

@@ -53,7 +53,8 @@ inline fs::path run_builtin_seed(const std::string& name, int seed, const std::s
   std::string tag = name + "_seed" + std::to_string(seed);
   std::replace(tag.begin(), tag.end(), '-', '_');
   const fs::path file = run_root() / (tag + ".toml");
-  std::ofstream(file) << std::regex_replace(text, seed_line, "\nseed = " + std::to_string(seed) + "\n");
+  const std::string seeded = "\nseed = " + std::to_string(seed) + "\n";
+  std::ofstream(file) << std::regex_replace(text, seed_line, seeded);
   return run_scene(file.string(), tag, args);
 }
 
