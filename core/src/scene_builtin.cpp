@@ -573,6 +573,15 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # of 15 m leans 25 deg (rows); half the extension rate over 2000 steps rises slower and leans
 # more; a drained base at a 30-50 MPa source breaks across the box by step 700; the
 # gravity-compression setup with extension grows a broad fan.
+# Why the failing seeds step sideways (measured, seed 3, step 100, before the first break):
+# over the source (means over 80 m x 30 m) sigma_xx = +3.1 MPa and sigma_yy = -11.4 MPa, so a
+# +-30 degree spring there carries about nothing (0.75 sigma_xx + 0.25 sigma_yy = -0.5 MPa);
+# 60 m to either side the uplift's shear, sigma_xy = +-0.85 MPa, loads one family more (the
+# +30 degree springs on the left, the -30 degree ones on the right). A vertical crack breaks
+# both families in turn; the failing seeds' lower legs are runs of one family, 30-45 degrees
+# off vertical. Tried on 18 December: the box 750 m deep with 1.5 times the extension, 0 of
+# seeds 1-3 (cracks spread late through the upper box); a volume-rate source of 6e-5 m^3/s
+# per metre, 0 of seeds 1-6 (the set within 8 deg of vertical in four, but 2.2-2.8x).
 
 [scene]
 name = "gravity-extension"
