@@ -581,7 +581,10 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # both families in turn; the failing seeds' lower legs are runs of one family, 30-45 degrees
 # off vertical. Tried on 18 December: the box 750 m deep with 1.5 times the extension, 0 of
 # seeds 1-3 (cracks spread late through the upper box); a volume-rate source of 6e-5 m^3/s
-# per metre, 0 of seeds 1-6 (the set within 8 deg of vertical in four, but 2.2-2.8x).
+# per metre, 0 of seeds 1-6 (the set within 8 deg of vertical in four, but 2.2-2.8x); a
+# shallower box, so that the overburden weighs less against the horizontal tension at the
+# source: the top at 250 m with 0.75 times the extension and a 25 MPa cap passes 2 of seeds
+# 1-6 (1 and 2, as here), the top at the surface with 0.5 times and 20 MPa 1 of 6.
 
 [scene]
 name = "gravity-extension"
