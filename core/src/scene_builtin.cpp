@@ -543,48 +543,46 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # right of the one below, and the staircase easily keeps to one side: the crack then runs
 # along the lattice's 60-degree line, 30 degrees off vertical. In the columns lattice the
 # crack between two columns is a straight vertical path (the +-30 degree springs across it).
-# Measured on 17 December, rows lattice, everything else as here, 1000 steps: none of seeds
-# 1-6 passes (the set 20-23 degrees off vertical, 1.6-1.9 times taller than wide).
-# Why breaking = "batch": in "single" mode the most stressed candidate of a tip is the one
-# that continues the path in the direction it took first, and the crack runs along a
-# 30-degree line; batch breaks every over-stressed spring of an avalanche at once, both
-# candidates of a tip, and the path stays vertical on average.
+# Measured in the rows lattice, 1000 steps, none of seeds 1-6 passes: on 20 December,
+# everything else as here, the set 22-27 degrees off vertical, 1.9-2.5 times taller than
+# wide; on 17 December with batch breaking and +-60 %, 20-23 degrees, 1.6-1.9 times.
+# Why breaking = "single" with +-40 % disorder (the original code's single mode; +-60 % is
+# its usual spread): single mode breaks one spring per relaxation, so each break reshapes
+# the tip's stress before the next, and the crack keeps to one path. With +-60 % that path
+# runs along a 30-degree lattice line (17 December): weak springs beside the tip win over
+# the stressed one ahead. "batch" (every over-stressed spring of an avalanche at once) kept
+# the path vertical on average but left scattered breaks beside it, so the set came out
+# 1.5-3x wider. With +-40 % single mode's path stays between two columns.
 # Why flush_sides: the columns are staggered by a/2, so without it only every other column
 # touches the bottom wall (and the servo top wall), and the source sits among bottom
 # particles held by nothing vertically; with it every column's end particle reaches the
-# wall (its contact radius grows by a/2). Measured without it, seeds 1-6: none passes (the
-# set within 13 deg of vertical in four, but side branches make it 1.7-3.0x).
+# wall (its contact radius grows by a/2). Measured without it (batch, +-60 %), seeds 1-6:
+# none passes (the set within 13 deg of vertical in four, but side branches make it 1.7-3x).
 #
-# Measured (seed 1, 17 December build): the first springs break at the source at step 131
-# (22.6 MPa); the fracture rises in 32 episodes, 290 m x 139 m by step 400, 675 m x 165 m by
-# step 700, 745 m x 165 m by step 1000 (297 broken springs): cracks at 93.9 deg, the set at
-# 94.5 deg, 4.5 times taller than wide. Seeds 1-12 (tests/long/
-# test_gravity_extension_seeds.cpp): seeds 1, 2, 7, 10 and 12 pass every check of issue 5
-# (3.4-4.5x, the set within 11 deg of vertical); in the others the crack steps sideways from
-# one column boundary to the next, en echelon, near the source and the set leans 20-44 deg
-# (seeds 3, 5, 6, 8, 9, 11), or it is vertical but 2.7x (seed 4). The pattern is as fragile
-# to parameters as to the seed: a grain diameter of 2.4e-6 m passes 5 of seeds 1-12 too
-# (1, 2, 4, 7, 9); a source radius of 20 m, the box 750 m deep or a source rate of 1.5 Pa/s
-# pass 2 of seeds 1-6, a source radius of 50 m 1 of 6; disorder spreads of 0.4 and 0.8 pass
-# 1 and 0 of seeds 1-4 (0.4: straight 30-degree lines; 0.8: a broad fan); a fluid grid as
-# fine as the lattice (grid_ratio = 1) passes 1 of seeds 1-6, and two of them break across
-# the box; 1.5 or 2 times the extension rate fails the top across the box before step 1000.
-# Earlier trials (before the servo walls' change of 17 December, other bits): a source radius
-# of 15 m leans 25 deg (rows); half the extension rate over 2000 steps rises slower and leans
-# more; a drained base at a 30-50 MPa source breaks across the box by step 700; the
-# gravity-compression setup with extension grows a broad fan.
-# Why the failing seeds step sideways (measured, seed 3, step 100, before the first break):
-# over the source (means over 80 m x 30 m) sigma_xx = +3.1 MPa and sigma_yy = -11.4 MPa, so a
-# +-30 degree spring there carries about nothing (0.75 sigma_xx + 0.25 sigma_yy = -0.5 MPa);
-# 60 m to either side the uplift's shear, sigma_xy = +-0.85 MPa, loads one family more (the
-# +30 degree springs on the left, the -30 degree ones on the right). A vertical crack breaks
-# both families in turn; the failing seeds' lower legs are runs of one family, 30-45 degrees
-# off vertical. Tried on 18 December: the box 750 m deep with 1.5 times the extension, 0 of
-# seeds 1-3 (cracks spread late through the upper box); a volume-rate source of 6e-5 m^3/s
-# per metre, 0 of seeds 1-6 (the set within 8 deg of vertical in four, but 2.2-2.8x); a
-# shallower box, so that the overburden weighs less against the horizontal tension at the
-# source: the top at 250 m with 0.75 times the extension and a 25 MPa cap passes 2 of seeds
-# 1-6 (1 and 2, as here), the top at the surface with 0.5 times and 20 MPa 1 of 6.
+# Measured (seed 1, 20 December build): the first springs break at the source at step 171
+# (29.5 MPa); the fracture rises in 15 episodes, 395 m by step 400, 645 m by step 700, 745 m
+# by step 1000 (165 broken springs, the last at step 904), 69 m wide: the cracks at 92.1
+# deg, the set at 89.9 deg, 10.7 times taller than wide. Seeds 1-12 (tests/long/
+# test_gravity_extension_seeds.cpp): 9 pass every check of issue 5 (1, 2, 3, 5, 6, 7, 9, 10,
+# 12: 3.9-11.1x, the set within 13 deg of vertical); seed 4 is vertical but 2.99x (a short
+# leg beside the source), in seed 8 the set leans 25 deg, in seed 11 the crack turns onto a
+# 30-degree line at 250 m. Tried on 20 December, seeds 1-12, single mode, +-40 %: a
+# geometric disorder (each interior site moved by up to 0.15 a, rest lengths the moved
+# distances; not kept) passes 7, its cracks no straighter; with +-30 % it passes 5 of
+# seeds 2-6, but seed 1 never breaks below the 30 MPa cap.
+#
+# Earlier, with batch breaking and +-60 % (17-18 December, 5 of seeds 1-12 passing): a grain
+# of 2.4e-6 m passed 5 of 12; a source radius of 20 m, the box 750 m deep or 1.5 Pa/s 2 of
+# seeds 1-6, a 50 m source 1 of 6; +-40 % or +-80 % disorder 1 and 0 of seeds 1-4; a fluid
+# grid as fine as the lattice 1 of 6; 1.5 or 2 times the extension rate broke the top across
+# the box, with the box 750 m deep as well 0 of 3; a volume-rate source (6e-5 m^3/s per
+# metre) 0 of 6 (vertical but 2.2-2.8x); a shallower box (top at 250 m, 0.75 times the
+# extension, 25 MPa cap) 2 of 6, (top at the surface, 0.5 times, 20 MPa) 1 of 6. There the
+# failing seeds stepped sideways near the source. Before the first break (seed 3, step 100)
+# the rock over the source is under sigma_xx = +3.1 MPa, sigma_yy = -11.4 MPa (means over
+# 80 m x 30 m), so a +-30 degree spring there carries little; 60 m to either side the
+# uplift's shear (sigma_xy = +-0.85 MPa) loads one family more (the +30 degree springs on
+# the left, the -30 degree ones on the right), and the failing legs were runs of one family.
 
 [scene]
 name = "gravity-extension"
@@ -598,12 +596,12 @@ depth = 500.0                 # [m] the box spans 500-1500 m depth
 young_modulus = 8e10          # [Pa]
 tensile_strength = 1e7        # [Pa]
 disorder = "uniform"
-disorder_spread = 0.6
+disorder_spread = 0.4         # see above: +-60 % leaves weak springs beside the path
 seed = 1
 orientation = "columns"       # see above: a vertical crack is a straight path between columns
 
 [breaking]
-mode = "batch"                # see above: single mode follows a 30-degree line
+mode = "single"               # see above: with +-40 % the crack keeps to one path
 
 [relaxation]
 scheme = "cg"                 # ~1-3 steps/s at nx = 100 (sor is ~20x slower in avalanches)
@@ -646,7 +644,7 @@ flush_sides = true            # every column touches the bottom and top walls (s
 
 [time]
 dt = 86400.0
-steps = 1000                  # the crack stops rising near 750 m (seed 1: 745 m)
+steps = 1000                  # the crack stops rising near 750 m (seed 1: 745 m, step 904)
 
 [output]
 every = 100
