@@ -564,7 +564,7 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # by step 1000 (165 broken springs, the last at step 904), 69 m wide: the cracks at 92.1
 # deg, the set at 89.9 deg, 10.7 times taller than wide. Seeds 1-12 (tests/long/
 # test_gravity_extension_seeds.cpp): 9 pass every check of issue 5 (1, 2, 3, 5, 6, 7, 9, 10,
-# 12: 3.9-11.1x, the set within 13 deg of vertical); seed 4 is vertical but 2.99x (a short
+# 12: 3.9-11.1x, the set within 14 deg of vertical); seed 4 is vertical but 2.99x (a short
 # leg beside the source), in seed 8 the set leans 25 deg, in seed 11 the crack turns onto a
 # 30-degree line at 250 m. Tried on 20 December, seeds 1-12, single mode, +-40 %: a
 # geometric disorder (each interior site moved by up to 0.15 a, rest lengths the moved
