@@ -24,6 +24,7 @@
 
 #include "hydrofrac/core/pressure_grid.hpp"
 #include "hydrofrac/core/pressure_solver.hpp"
+#include "hydrofrac/core/staggered_vector.hpp"
 #include "hydrofrac/exec/exec.hpp"
 #include "hydrofrac/kernels/pressure_adi.hpp"
 #include "hydrofrac/kernels/thomas.hpp"
@@ -35,7 +36,7 @@ using namespace hf;
 
 // Lines with no-flow ends and unit row sums (I + a L): repeated solves stay O(1).
 struct LineSystem {
-  std::vector<double> lo, di, up, rhs;
+  staggered_vector<double> lo, di, up, rhs;  // as the product lays out its grid arrays
   explicit LineSystem(index_t n, bool along_x) {
     const std::size_t m = static_cast<std::size_t>(n) * n;
     lo.resize(m); di.resize(m); up.resize(m); rhs.resize(m);

@@ -140,14 +140,14 @@ struct SorBench : LatticeBench {
         c(m.colouring()) {}
 };
 
-// One sor sweep (all colours) as relax_sor runs it on one thread (the colour wavefront over
-// blocks of max(bandwidth, 16 384) particles); "plain" sweeps colour after colour over the
-// whole lattice (relax_sor's order on two threads), the same bits with every array streamed
-// once per colour.
-void sor_sweep_bench(benchmark::State& state, bool wavefront) {
+// One sor sweep (all colours) as relax_sor runs it (Mechanics::sor_order: the colour
+// wavefront over blocks of max(bandwidth, 16 384) particles on one thread, colour after colour
+// on two); "plain" sweeps colour after colour over the whole lattice on any thread count, the
+// same bits with every array streamed once per colour.
+void sor_sweep_bench(benchmark::State& state, bool as_relax_sor) {
   SorBench s(state);
-  const ColouringView col{s.c.members.data(), s.c.first.data(), s.c.colours,
-                          wavefront ? std::max<index_t>(s.c.bandwidth, 16384) : 0};
+  ColouringView col = s.m.sor_order();
+  if (!as_relax_sor) col.block = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(
         sor_sweep(Threads{}, s.p, s.b, s.inc, Walls{}, BodyForce{}, col, 1.1, 0.1));

@@ -29,7 +29,7 @@ void GridCoupling::set_permeability_factor(std::vector<real> factor) {
     throw std::invalid_argument("coupling: permeability factor needs one value per grid node");
   for (real f : factor)
     if (!(f > 0)) throw std::invalid_argument("coupling: permeability factors must be positive");
-  perm_factor_ = std::move(factor);
+  perm_factor_.assign(factor.begin(), factor.end());
 }
 
 }  // namespace hf

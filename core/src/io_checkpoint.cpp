@@ -113,11 +113,11 @@ PressureGrid load_grid(const CheckpointReader& r, const std::string& g) {
   PressureGrid grid(static_cast<index_t>(grp.attribute_int("nx")),
                     static_cast<index_t>(grp.attribute_int("ny")), grp.attribute_double("dx"),
                     grp.attribute_double("x0"), grp.attribute_double("y0"));
-  auto get = [&](const char* name, std::vector<real>& v) {
-    auto in = r.array<real>(g + "/" + name);
+  auto get = [&](const char* name, staggered_vector<real>& v) {
+    const auto in = r.array<real>(g + "/" + name);
     if (in.size() != v.size())
       throw IoError(r.file().file_name(), g + "/" + name + " has the wrong length");
-    v = std::move(in);
+    v.assign(in.begin(), in.end());
   };
   get("P", grid.P);
   get("porosity", grid.porosity);

@@ -110,7 +110,7 @@ void write_grid(H5Group& root, const SnapshotFrame& fr) {
   for (u64 j = 0; j < ny; ++j) ys[j] = gr.y0() + static_cast<double>(j) * gr.spacing();
   g.write("x", xs);
   g.write("y", ys);
-  auto scalar = [&](const char* name, const std::vector<real>& v) {
+  auto scalar = [&](const char* name, const staggered_vector<real>& v) {
     if (v.size() == m) g.write(name, v.data(), {1, ny, nx});
   };
   scalar("P", gr.P);

@@ -411,15 +411,19 @@ RelaxReport to_report(const RelaxResult& x, RelaxScheme scheme) {
 }  // namespace
 
 // Both schemes are the kernel-level drivers of hydrofrac/kernels/relax.hpp on the stores' views.
-RelaxReport Mechanics::relax_sor() {
+ColouringView Mechanics::sor_order() {
   const Colouring& c = colouring();
   // The wavefront helps one thread (the working set stays in cache); on two it splits the
-  // work into too many small launches (measured: 1.16e7 particles, 426 ms against 254 ms
-  // colour after colour). Either order gives the same bits.
+  // work into too many small launches (measured: 1.16e7 particles, 802 ms against 501 ms
+  // colour after colour, bench_lattice's sor_sweep on 20 December). Either order gives the
+  // same bits.
   const index_t block = thread_count() == 1 ? std::max(c.bandwidth, sor_wavefront_block) : 0;
-  const ColouringView col{c.members.data(), c.first.data(), c.colours, block};
+  return {c.members.data(), c.first.data(), c.colours, block};
+}
+
+RelaxReport Mechanics::relax_sor() {
   return to_report(hf::relax_sor(space(), p_->view(), b_->view(), b_->incidence(), walls(),
-                                 body_force(), col, relax_params(), relax_scratch()),
+                                 body_force(), sor_order(), relax_params(), relax_scratch()),
                    RelaxScheme::sor);
 }
 

@@ -9,13 +9,14 @@ namespace hf {
 
 namespace {
 
-template <class T>
-void restore_array(const io::CheckpointReader& r, const std::string& name, std::vector<T>& into) {
-  std::vector<T> v = r.array<T>(name);
+template <class T, class A>
+void restore_array(const io::CheckpointReader& r, const std::string& name,
+                   std::vector<T, A>& into) {
+  const std::vector<T> v = r.array<T>(name);
   if (v.size() != into.size())
     throw SimulationError("checkpoint: '" + name + "' has " + std::to_string(v.size()) +
                           " entries, this scene needs " + std::to_string(into.size()));
-  into = std::move(v);
+  into.assign(v.begin(), v.end());
 }
 
 }  // namespace
@@ -135,8 +136,11 @@ void Simulation::restore(const io::CheckpointReader& r) {
                            {"vsy", &g.vsy}, {"number_density", &g.number_density}})
       restore_array(r, std::string("grid/") + name, *v);
     solver_->set_startup_remaining(static_cast<int>(r.scalar_int("grid/startup_left")));
-    prev_porosity_ = r.array<double>("grid/prev_porosity");
-    prev_permeability_ = r.array<double>("grid/prev_permeability");
+    for (auto [name, v] : {std::pair{"grid/prev_porosity", &prev_porosity_},
+                           {"grid/prev_permeability", &prev_permeability_}}) {
+      const auto in = r.array<double>(name);
+      v->assign(in.begin(), in.end());
+    }
   }
 
   const auto ev_step = r.array<std::int32_t>("events/step");

@@ -134,7 +134,7 @@ std::vector<real> diffusion_solve(index_t N, int steps, AdiScheme scheme, double
   const auto t0 = clock_type::now();
   for (int n = 0; n < steps; ++n) solver.step(g.view(), dt, n * dt);
   if (wall) *wall = seconds_since(t0);
-  return g.P;
+  return {g.P.begin(), g.P.end()};
 }
 
 std::vector<real> pulse_exact(index_t N) {
@@ -292,7 +292,7 @@ CoupledResult run_coupled(const Scene& scene) {
     r.ux_uy = ux;
     r.ux_uy.insert(r.ux_uy.end(), uy.begin(), uy.end());
     if (const PressureGrid* g = sim.grid()) {
-      r.P = g->P;
+      r.P.assign(g->P.begin(), g->P.end());
       r.grid_nx = g->nx();
       r.grid_dx = g->spacing();
     }

@@ -169,7 +169,7 @@ TEST(PressureDiffusion2D, SteadyStateOfPrIsExactBackwardEulerSplittingIsNot) {
   // Implicit BE at alpha ~ 1e5 reaches the steady state to ~1e-11 in 10 steps (a larger dt
   // loses digits to cancellation in the rhs dt * S).
   const auto exact = solve(AdiScheme::backward_euler, true, 100.0, 10);
-  auto dev = [&](const std::vector<double>& p) {
+  auto dev = [&](const auto& p) {
     double e = 0;
     for (std::size_t q = 0; q < p.size(); ++q) e = std::max(e, std::abs(p[q] - exact[q]));
     return e;

@@ -193,7 +193,7 @@ TEST(Coupling, PermeabilityFactorScalesK) {
   PressureGrid g = build_grid(1.0, 1.0, L.spec.spacing, 2.0);
   GridCoupling cpl(L.particles.size(), g, DepositParams<real>{});
   cpl.deposit(Serial{}, L.particles, g, 0.0);
-  const std::vector<real> K0 = g.permeability;
+  const std::vector<real> K0(g.permeability.begin(), g.permeability.end());
   std::vector<real> f(g.size(), 1.0);
   for (index_t i = 0; i < g.nx(); ++i) f[g.node(i, 5)] = 1e-3;
   cpl.set_permeability_factor(f);
@@ -227,7 +227,7 @@ TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
     cpl.deposit(space, L.particles, g, 10.0);
     for (index_t o = 0; o < g.size(); ++o) g.P[o] = std::sin(0.37 * o) * 1e5;
     cpl.seepage(space, L.particles, g);
-    std::vector<real> out = g.permeability;
+    std::vector<real> out(g.permeability.begin(), g.permeability.end());
     out.insert(out.end(), g.vsx.begin(), g.vsx.end());
     out.insert(out.end(), L.particles.fext_x.begin(), L.particles.fext_x.end());
     out.insert(out.end(), L.particles.fext_y.begin(), L.particles.fext_y.end());
@@ -369,7 +369,7 @@ void check_deposit_against_plain_gather(real ratio) {
       std::vector<index_t> offsets(deposit_offsets_size(nx, slots));
       deposit_particles(eager(), p, g.view(), bins, prm,
                         DepositScratch<real>{values.data(), offsets.data()}, slots);
-      if (first_vsx.empty()) first_vsx = g.vsx;
+      if (first_vsx.empty()) first_vsx.assign(g.vsx.begin(), g.vsx.end());
       for (index_t o = 0; o < g.size(); ++o)
         ASSERT_EQ(std::bit_cast<std::uint64_t>(g.vsx[o]), std::bit_cast<std::uint64_t>(first_vsx[o]))
             << o << " slots " << slots << " threads " << threads;

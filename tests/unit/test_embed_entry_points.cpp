@@ -28,7 +28,8 @@ struct ThreadCountGuard {
   ~ThreadCountGuard() { set_thread_count(0); }
 };
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+template <class A, class B>  // any two vectors of doubles (plain or staggered_vector)
+bool same_bits(const A& a, const B& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
@@ -105,7 +106,9 @@ TEST(EmbedAdiStep, SameBitsAsPressureSolver) {
   for (AdiMethod method : {AdiMethod::peaceman_rachford, AdiMethod::backward_euler}) {
     UserGrid u(29, 23, 0.02, 7);
     PressureGrid g(29, 23, 0.02);
-    g.P = u.P; g.porosity = u.phi; g.permeability = u.K; g.vsx = u.vx; g.vsy = u.vy;
+    for (auto [to, from] : {std::pair{&g.P, &u.P}, {&g.porosity, &u.phi},
+                            {&g.permeability, &u.K}, {&g.vsx, &u.vx}, {&g.vsy, &u.vy}})
+      to->assign(from->begin(), from->end());
     BoundaryConditions bc;
     bc.west = SideBC::dirichlet(2e5);
     bc.east = SideBC::dirichlet(-3e4);

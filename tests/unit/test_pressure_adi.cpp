@@ -113,7 +113,8 @@ double max_rel(const std::vector<double>& a, const std::vector<double>& b) {
   return e / s;
 }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+template <class A, class B>  // any two vectors of doubles (plain or staggered_vector)
+bool same_bits(const A& a, const B& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 

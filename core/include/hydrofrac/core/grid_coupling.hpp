@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "hydrofrac/core/staggered_vector.hpp"
 #include "hydrofrac/core/particle_store.hpp"
 #include "hydrofrac/core/pressure_grid.hpp"
 #include "hydrofrac/kernels/coupling.hpp"
@@ -28,13 +29,13 @@ class GridCoupling {
 
   const DepositParams<real>& params() const { return params_; }
   void set_permeability_factor(std::vector<real> factor);  // per node, or empty for none
-  const std::vector<real>& grad_x() const { return gx_; }
-  const std::vector<real>& grad_y() const { return gy_; }
+  const staggered_vector<real>& grad_x() const { return gx_; }
+  const staggered_vector<real>& grad_y() const { return gy_; }
 
  private:
   DepositParams<real> params_;
   std::vector<index_t> by_row_, row_counts_, deposit_offsets_;
-  std::vector<real> gx_, gy_, perm_factor_;
+  staggered_vector<real> gx_, gy_, perm_factor_;
   std::vector<real> deposit_values_;  // packed cell rows; grows when a row fills up
 };
 

@@ -130,6 +130,9 @@ class Mechanics {
   real wall_stiffness() const { return wall_k_; }
   // The bond-graph colouring of sor, built on first use (cg runs never allocate it).
   const Colouring& colouring();
+  // The order relax_sor sweeps in on the current thread count: the colour wavefront on one
+  // thread, colour after colour on more (the same bits either way).
+  ColouringView sor_order();
   Walls walls() const;
   BodyForce body_force() const;
 

@@ -2,6 +2,7 @@
 #pragma once
 #include <vector>
 
+#include "hydrofrac/core/staggered_vector.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
@@ -22,7 +23,8 @@ class PressureGrid {
 
   GridView view();
 
-  std::vector<real> P, porosity, permeability, solid_fraction, vsx, vsy, number_density;
+  // Staggered (staggered_vector.hpp): the pressure kernels stream these side by side.
+  staggered_vector<real> P, porosity, permeability, solid_fraction, vsx, vsy, number_density;
 
  private:
   index_t nx_ = 0, ny_ = 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hydrofrac/core/staggered_vector.hpp"
 #include "hydrofrac/kernels/adi_step.hpp"
 #include "hydrofrac/kernels/pressure_adi.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -140,9 +141,9 @@ class PressureSolver {
   real layout_dx_ = 0, layout_x0_ = 0, layout_y0_ = 0;
   std::vector<std::uint8_t> fixed_;
   std::vector<index_t> fixed_nodes_;
-  std::vector<real> injection_;  // Q / V per node [1/s]
+  staggered_vector<real> injection_;  // Q / V per node [1/s]
   bool has_injection_ = false;
-  std::vector<real> t_x_, t_y_, rc_, src_, p_star_, scratch_;
+  staggered_vector<real> t_x_, t_y_, rc_, src_, p_star_, scratch_;
 };
 
 }  // namespace hf

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hydrofrac/core/staggered_vector.hpp"
 #include "hydrofrac/core/grid_coupling.hpp"
 #include "hydrofrac/core/lattice_builder.hpp"
 #include "hydrofrac/core/mechanics.hpp"
@@ -136,7 +137,8 @@ class Simulation {
   std::optional<PressureGrid> grid_;
   std::unique_ptr<GridCoupling> coupling_;
   std::unique_ptr<PressureSolver> solver_;
-  std::vector<real> prev_porosity_, prev_permeability_;  // last deposit (extrapolated coefficients)
+  // The last deposit (extrapolated coefficients).
+  staggered_vector<real> prev_porosity_, prev_permeability_;
   std::vector<Event> events_;
   std::vector<index_t> breaks_per_step_;
   std::size_t last_step_events_ = 0;

@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "hydrofrac/exec/exec.hpp"
+#include "hydrofrac/kernels/array_stagger.hpp"
 #include "hydrofrac/kernels/pressure_adi.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
@@ -76,14 +77,17 @@ constexpr std::ptrdiff_t adi_line_scratch_size(index_t nx, index_t ny, index_t s
   const std::ptrdiff_t y = adi_scratch_size<Wy>(nx, ny, 1, slots);
   return x > y ? x : y;
 }
-// Values of scratch adi_step needs (one block, carved by adi_step_scratch).
+// Values of scratch adi_step needs (one block, carved by adi_step_scratch). The five
+// node-sized arrays are staggered (array_stagger.hpp): with them 4 KiB apart, like the
+// grid's, the step at 1024^2 ran 2.5x slower.
 template <int Wx = adi_width_x, int Wy = adi_width_y>
 constexpr std::ptrdiff_t adi_step_scratch_size(index_t nx, index_t ny, index_t slots) {
-  return std::ptrdiff_t(5) * nx * ny + adi_line_scratch_size<Wx, Wy>(nx, ny, slots);
+  return std::ptrdiff_t(5) * staggered_stride(std::ptrdiff_t(nx) * ny) +
+         adi_line_scratch_size<Wx, Wy>(nx, ny, slots);
 }
 template <class T>
 constexpr AdiStepScratchT<T> adi_step_scratch(T* block, index_t nx, index_t ny) {
-  const std::ptrdiff_t m = std::ptrdiff_t(nx) * ny;
+  const std::ptrdiff_t m = staggered_stride(std::ptrdiff_t(nx) * ny);
   return {block, block + m, block + 2 * m, block + 3 * m, block + 4 * m, block + 5 * m};
 }
 

@@ -15,6 +15,7 @@
 #include <cstddef>
 
 #include "hydrofrac/exec/parallel.hpp"
+#include "hydrofrac/kernels/array_stagger.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/lattice_stencil.hpp"
 #include "hydrofrac/kernels/relax_kernels.hpp"
@@ -64,15 +65,16 @@ struct RelaxScratchT {
 };
 using RelaxScratch = RelaxScratchT<real>;
 
-// Values of scratch relax_cg / relax_sor need.
+// Values of scratch relax_cg / relax_sor need (the particle-sized arrays staggered,
+// array_stagger.hpp).
 constexpr std::ptrdiff_t relax_scratch_size(index_t n_particles, index_t n_bonds) {
-  return std::ptrdiff_t(5) * n_particles + std::ptrdiff_t(n_bonds);
+  return std::ptrdiff_t(5) * staggered_stride(n_particles) + std::ptrdiff_t(n_bonds);
 }
 // Carves one block of relax_scratch_size(n_particles, n_bonds) values into the arrays.
 template <class T>
 constexpr RelaxScratchT<T> relax_scratch(T* block, index_t n_particles, index_t n_bonds) {
   (void)n_bonds;
-  const std::ptrdiff_t n = n_particles;
+  const std::ptrdiff_t n = staggered_stride(n_particles);
   return {block, block + n, block + 2 * n, block + 3 * n, block + 5 * n, block + 4 * n};
 }
 

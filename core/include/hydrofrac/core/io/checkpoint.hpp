@@ -28,9 +28,9 @@ class CheckpointWriter {
 
   // Named arrays ("particles/x" creates group particles). T: double, float, int8, int32,
   // uint8, uint64.
-  template <class T>
-  void array(const std::string& name, const std::vector<T>& v) {
-    file_->write(name, v);
+  template <class T, class A>
+  void array(const std::string& name, const std::vector<T, A>& v) {
+    array(name, v.data(), v.size());
   }
   template <class T>
   void array(const std::string& name, const T* p, std::size_t n) {

@@ -85,8 +85,8 @@ class H5Group {
   void write(const std::string& name, const T* data, const std::vector<std::uint64_t>& dims) {
     write_raw(name, dtype_of<T>(), data, dims);
   }
-  template <class T>
-  void write(const std::string& name, const std::vector<T>& v) {
+  template <class T, class A>
+  void write(const std::string& name, const std::vector<T, A>& v) {
     write_raw(name, dtype_of<T>(), v.data(), {static_cast<std::uint64_t>(v.size())});
   }
   void write_raw(const std::string& name, DType type, const void* data,

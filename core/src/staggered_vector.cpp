@@ -1,0 +1,37 @@
+#include "hydrofrac/core/staggered_vector.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <new>
+
+namespace hf::detail {
+
+namespace {
+constexpr std::size_t large = 16384;    // bytes from which blocks are staggered
+constexpr std::size_t page = 4096;      // the period of the offsets
+constexpr std::size_t step = 576;       // bytes between successive offsets (9 cache lines)
+constexpr std::size_t header = 64;      // room before the block for the raw pointer
+std::atomic<unsigned> next_slot{0};
+}  // namespace
+
+void* staggered_allocate(std::size_t bytes) {
+  if (bytes < large) return ::operator new(bytes);
+  const std::size_t offset = (next_slot.fetch_add(1, std::memory_order_relaxed) % 64) * step % page;
+  // raw .. raw + bytes + 2 page + header holds a block at offset (mod page) past raw + header.
+  char* raw = static_cast<char*>(::operator new(bytes + 2 * page + header));
+  const auto base = reinterpret_cast<std::uintptr_t>(raw) + header;
+  const std::uintptr_t start = (base + page - 1) / page * page + offset;
+  char* p = raw + (start - reinterpret_cast<std::uintptr_t>(raw));
+  reinterpret_cast<void**>(p)[-1] = raw;
+  return p;
+}
+
+void staggered_deallocate(void* p, std::size_t bytes) noexcept {
+  if (bytes < large) {
+    ::operator delete(p);
+    return;
+  }
+  ::operator delete(static_cast<void**>(p)[-1]);
+}
+
+}  // namespace hf::detail
