@@ -157,6 +157,69 @@ TEST(AdiHalfStep, MatchesAssembledThomasReference) {
   }
 }
 
+// adi_coefficients_and_x_half_step: the coefficient pass and the x half step in one pass
+// over the rows, against pressure_coefficients then adi_half_step, bit for bit: the four
+// coefficient arrays and the solution, for each operator, with and without solid velocity
+// and injection, at lockstep widths 1, 4 and 8, for several slot and thread counts (rows
+// that do not fill the last group, items of one group, more items than groups).
+template <int W>
+void check_fused_x(index_t nx, index_t ny, bool node_k, bool vel, bool inj) {
+  SCOPED_TRACE(::testing::Message() << "W=" << W << " " << nx << "x" << ny << " node_k "
+                                    << node_k << " vel " << vel << " inj " << inj);
+  PressureGrid g = random_grid(nx, ny, 11);
+  GridView gv = g.view();
+  if (!vel) gv.vsx = gv.vsy = nullptr;
+  const auto m = static_cast<std::size_t>(g.size());
+  std::vector<double> injection(m, 0.0);
+  injection[m / 2] = 2e-6;
+  std::vector<std::uint8_t> fixed(m, 0);
+  std::mt19937 rng(7);
+  for (auto& f : fixed) f = rng() % 7 == 0 ? static_cast<std::uint8_t>(1 + rng() % 5) : 0;
+  PressureCoeffParams<double> p;
+  p.node_k = node_k;
+  const double* inj_p = inj ? injection.data() : nullptr;
+  auto run = [&](auto space, bool fused, index_t slots) {
+    std::vector<double> out(5 * m, -1.0), scratch(adi_scratch_size<W>(ny, nx, nx, slots));
+    const PressureCoeffView c{out.data(), out.data() + m, out.data() + 2 * m,
+                              out.data() + 3 * m, fixed.data(), nx, ny, node_k};
+    double* p_out = out.data() + 4 * m;
+    for (std::size_t q = 0; q < m; ++q)
+      if (fixed[q]) p_out[q] = 1e4 * fixed[q];
+    AdiSweepT<double> s = adi_sweep_x(c, static_cast<const double*>(g.P.data()), p_out);
+    s.h = 0.3; s.theta = 1; s.hs = 0.3;
+    if (fused) {
+      adi_coefficients_and_x_half_step<W>(space, gv, p, inj_p, c, s, scratch.data(), slots);
+    } else {
+      pressure_coefficients(space, gv, p, inj_p, c);
+      adi_half_step<W>(space, s, scratch.data(), slots);
+    }
+    return out;
+  };
+  const auto ref = run(Serial{}, false, 3);
+  for (index_t slots : {1, 2, 5, 64}) {
+    EXPECT_TRUE(same_bits(run(Serial{}, true, slots), ref)) << "Serial, slots " << slots;
+    Threads th;
+    th.min_parallel = 0;
+    for (int t : {1, 2}) {
+      ThreadCountGuard gd(t);
+      EXPECT_TRUE(same_bits(run(th, true, slots), ref)) << t << " threads, slots " << slots;
+    }
+  }
+}
+
+TEST(AdiCoefficientsAndXHalfStep, SameBitsAsTheSeparatePasses) {
+  for (bool node_k : {false, true})
+    for (bool vel : {false, true})
+      for (bool inj : {false, true}) {
+        check_fused_x<1>(23, 17, node_k, vel, inj);
+        check_fused_x<4>(23, 17, node_k, vel, inj);
+        check_fused_x<8>(40, 33, node_k, vel, inj);
+      }
+  check_fused_x<4>(64, 64, false, true, false);
+  check_fused_x<4>(5, 2, false, true, true);   // one group: a single work item
+  check_fused_x<4>(9, 3, true, false, false);  // fewer rows than W
+}
+
 TEST(PressureCoefficients, HarmonicFacesAndNoFlowEdges) {
   PressureGrid g = random_grid(7, 5, 9);
   Coeffs c = coefficients(g, false);

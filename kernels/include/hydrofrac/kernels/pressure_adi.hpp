@@ -98,64 +98,23 @@ inline void coeff_node(const CoeffConsts<T>& k, T P, T K, T phi, T Pe, T Pw, T P
 
 }  // namespace detail
 
-// Fills the lagged coefficients from the grid's P, porosity, permeability and (optional)
-// vsx, vsy at the start of a step. `injection` (nullable) is Q/V per node [1/s].
-// Rows run in parallel; the interior of a row is one vectorised loop.
-template <class Space, class T>
-void pressure_coefficients(Space space, GridViewT<T> g, PressureCoeffParams<T> p,
-                           const T* injection, PressureCoeffViewT<T> c) {
-  const index_t nx = g.nx, ny = g.ny;
-  detail::CoeffConsts<T> k{T(1) / (p.mu * g.dx * g.dx), p.beta, T(1) / g.dx, p.node_k,
-                           p.solid_velocity && g.vsx != nullptr && g.vsy != nullptr,
-                           injection != nullptr};
-  if constexpr (std::is_same_v<Space, Threads>)
-    space.min_parallel = static_cast<long long>(nx) * ny >= space.min_parallel ? 0 : ny + 1;
-  auto run = [&](auto node_k_tag, auto vel_tag, auto inj_tag) {
-    constexpr bool NodeK = decltype(node_k_tag)::value, Vel = decltype(vel_tag)::value,
-                   Inj = decltype(inj_tag)::value;
-    parallel_for(space, ny, [=](index_t j) {
-    const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(j) * nx;
-    const bool has_n = j + 1 < ny, has_s = j > 0;
-    const std::ptrdiff_t rn = has_n ? r + nx : r, rs = has_s ? r - nx : r;
-    const T* __restrict P = g.P + r;
-    const T* __restrict PN = g.P + rn;
-    const T* __restrict PS = g.P + rs;
-    const T* __restrict K = g.permeability + r;
-    const T* __restrict KN = g.permeability + rn;
-    const T* __restrict phi = g.porosity + r;
-    const T* __restrict inj = k.inj ? injection + r : g.P + r;  // read only when k.inj
-    const T* __restrict vx = k.vel ? g.vsx + r : g.P + r;      // read only when k.vel
-    const T* __restrict vy = k.vel ? g.vsy + r : g.P + r;
-    const T* __restrict vyN = k.vel ? g.vsy + rn : g.P + r;
-    const T* __restrict vyS = k.vel ? g.vsy + rs : g.P + r;
-    T* __restrict tx = c.t_x + r;
-    T* __restrict ty = c.t_y + r;
-    T* __restrict rcp = c.rc + r;
-    T* __restrict src = c.src + r;
-    auto edge = [&](index_t i) {
-      const bool has_e = i + 1 < nx, has_w = i > 0;
-      const index_t e = has_e ? i + 1 : i, w = has_w ? i - 1 : i;
-      detail::coeff_node<NodeK, Vel, Inj>(k, P[i], K[i], phi[i], P[e], P[w], PN[i], PS[i], K[e], KN[i], has_e,
-                         has_w, has_n, has_s, inj[i], vx[i], vy[i], vx[e], vx[w], vyN[i],
-                         vyS[i], tx[i], ty[i], rcp[i], src[i]);
-    };
-    edge(0);
-#pragma omp simd
-    for (index_t i = 1; i < nx - 1; ++i) {
-      T a, b, cc, d;
-      detail::coeff_node<NodeK, Vel, Inj>(k, P[i], K[i], phi[i], P[i + 1], P[i - 1], PN[i], PS[i], K[i + 1],
-                         KN[i], true, true, has_n, has_s, inj[i], vx[i], vy[i], vx[i + 1],
-                         vx[i - 1], vyN[i], vyS[i], a, b, cc, d);
-      tx[i] = a; ty[i] = b; rcp[i] = cc; src[i] = d;
-    }
-    if (nx > 1) edge(nx - 1);
-    });
-  };
+namespace detail {
+
+template <class T>
+inline CoeffConsts<T> coeff_consts(const GridViewT<T>& g, const PressureCoeffParams<T>& p,
+                                   const T* injection) {
+  return {T(1) / (p.mu * g.dx * g.dx), p.beta, T(1) / g.dx, p.node_k,
+          p.solid_velocity && g.vsx != nullptr && g.vsy != nullptr, injection != nullptr};
+}
+
+// Calls f(node_k, vel, inj) with the three flags of k as std::bool_constant tags.
+template <class T, class F>
+inline void with_coeff_flags(const CoeffConsts<T>& k, F&& f) {
   using yes = std::true_type;
   using no = std::false_type;
   auto with_inj = [&](auto nk, auto vel) {
-    if (k.inj) run(nk, vel, yes{});
-    else run(nk, vel, no{});
+    if (k.inj) f(nk, vel, yes{});
+    else f(nk, vel, no{});
   };
   auto with_vel = [&](auto nk) {
     if (k.vel) with_inj(nk, yes{});
@@ -163,6 +122,69 @@ void pressure_coefficients(Space space, GridViewT<T> g, PressureCoeffParams<T> p
   };
   if (k.node_k) with_vel(yes{});
   else with_vel(no{});
+}
+
+// The coefficients of row j (the interior of the row one vectorised loop).
+template <bool NodeK, bool Vel, bool Inj, class T>
+inline void coefficient_row(const GridViewT<T>& g, const CoeffConsts<T>& k, const T* injection,
+                            const PressureCoeffViewT<T>& c, index_t j) {
+  const index_t nx = g.nx, ny = g.ny;
+  const std::ptrdiff_t r = static_cast<std::ptrdiff_t>(j) * nx;
+  const bool has_n = j + 1 < ny, has_s = j > 0;
+  const std::ptrdiff_t rn = has_n ? r + nx : r, rs = has_s ? r - nx : r;
+  const T* __restrict P = g.P + r;
+  const T* __restrict PN = g.P + rn;
+  const T* __restrict PS = g.P + rs;
+  const T* __restrict K = g.permeability + r;
+  const T* __restrict KN = g.permeability + rn;
+  const T* __restrict phi = g.porosity + r;
+  const T* __restrict inj = Inj ? injection + r : g.P + r;  // read only with Inj
+  const T* __restrict vx = Vel ? g.vsx + r : g.P + r;       // read only with Vel
+  const T* __restrict vy = Vel ? g.vsy + r : g.P + r;
+  const T* __restrict vyN = Vel ? g.vsy + rn : g.P + r;
+  const T* __restrict vyS = Vel ? g.vsy + rs : g.P + r;
+  T* __restrict tx = c.t_x + r;
+  T* __restrict ty = c.t_y + r;
+  T* __restrict rcp = c.rc + r;
+  T* __restrict src = c.src + r;
+  auto edge = [&](index_t i) {
+    const bool has_e = i + 1 < nx, has_w = i > 0;
+    const index_t e = has_e ? i + 1 : i, w = has_w ? i - 1 : i;
+    coeff_node<NodeK, Vel, Inj>(k, P[i], K[i], phi[i], P[e], P[w], PN[i], PS[i], K[e], KN[i],
+                                has_e, has_w, has_n, has_s, inj[i], vx[i], vy[i], vx[e], vx[w],
+                                vyN[i], vyS[i], tx[i], ty[i], rcp[i], src[i]);
+  };
+  edge(0);
+#pragma omp simd
+  for (index_t i = 1; i < nx - 1; ++i) {
+    T a, b, cc, d;
+    coeff_node<NodeK, Vel, Inj>(k, P[i], K[i], phi[i], P[i + 1], P[i - 1], PN[i], PS[i],
+                                K[i + 1], KN[i], true, true, has_n, has_s, inj[i], vx[i], vy[i],
+                                vx[i + 1], vx[i - 1], vyN[i], vyS[i], a, b, cc, d);
+    tx[i] = a; ty[i] = b; rcp[i] = cc; src[i] = d;
+  }
+  if (nx > 1) edge(nx - 1);
+}
+
+}  // namespace detail
+
+// Fills the lagged coefficients from the grid's P, porosity, permeability and (optional)
+// vsx, vsy at the start of a step. `injection` (nullable) is Q/V per node [1/s].
+// Rows run in parallel; the interior of a row is one vectorised loop.
+template <class Space, class T>
+void pressure_coefficients(Space space, GridViewT<T> g, PressureCoeffParams<T> p,
+                           const T* injection, PressureCoeffViewT<T> c) {
+  const detail::CoeffConsts<T> k = detail::coeff_consts(g, p, injection);
+  if constexpr (std::is_same_v<Space, Threads>)
+    space.min_parallel =
+        static_cast<long long>(g.nx) * g.ny >= space.min_parallel ? 0 : g.ny + 1;
+  detail::with_coeff_flags(k, [&](auto nk, auto vel, auto inj) {
+    constexpr bool NodeK = decltype(nk)::value, Vel = decltype(vel)::value,
+                   Inj = decltype(inj)::value;
+    parallel_for(space, g.ny, [=](index_t j) {
+      detail::coefficient_row<NodeK, Vel, Inj>(g, k, injection, c, j);
+    });
+  });
 }
 
 // One ADI half step as a batch of lines (x: lines are rows; y: lines are columns):
@@ -536,6 +558,53 @@ void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
       if (l0 == 0 || l0 + nw == s.count) detail::adi_rows_separate<W, true>(s, l0, nw, cw);
       else detail::adi_rows_separate<W, false>(s, l0, nw, cw);
     }
+  });
+}
+
+// pressure_coefficients and then the x half step `s` (adi_sweep_x over c), in one pass over
+// the rows: each group of W rows has its coefficients formed just before it is swept, so the
+// sweep reads them from cache instead of memory (the y half step then reads all of them).
+// A group's sweep also needs the south face of the row below it: in a work item's first
+// group that row is the previous item's last, so a first launch forms each item's last row.
+// Each row's coefficients are formed once, by coeff_node as in pressure_coefficients: the
+// same bits as the two separate passes, on any space, thread count and slot count.
+template <int W, class Space, class T>
+void adi_coefficients_and_x_half_step(Space space, GridViewT<T> g, PressureCoeffParams<T> p,
+                                      const T* injection, PressureCoeffViewT<T> c,
+                                      AdiSweepT<T> s, T* scratch, index_t slots) {
+  static_assert(W >= 1);
+  if (s.count <= 0 || s.length <= 0) return;
+  const index_t groups = (s.count + W - 1) / W;
+  slots = std::max<index_t>(1, std::min(slots, groups));
+  if constexpr (std::is_same_v<Space, Threads>)
+    space.min_parallel =
+        static_cast<long long>(s.count) * s.length >= space.min_parallel ? 0 : slots + 1;
+  const detail::CoeffConsts<T> k = detail::coeff_consts(g, p, injection);
+  detail::with_coeff_flags(k, [&](auto nk, auto vel, auto inj) {
+    constexpr bool NodeK = decltype(nk)::value, Vel = decltype(vel)::value,
+                   Inj = decltype(inj)::value;
+    // Rows l0 .. l1 - 1 of work item q.
+    auto rows = [=](index_t q, index_t& l0, index_t& l1) {
+      l0 = part_begin(groups, slots, q) * W;
+      l1 = std::min(s.count, part_begin(groups, slots, q + 1) * W);
+    };
+    parallel_for(space, slots, [=](index_t q) {
+      index_t l0, l1;
+      rows(q, l0, l1);
+      if (l0 < l1) detail::coefficient_row<NodeK, Vel, Inj>(g, k, injection, c, l1 - 1);
+    });
+    parallel_for(space, slots, [=](index_t q) {
+      index_t a, b;
+      rows(q, a, b);
+      T* cw = scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * s.length;
+      for (index_t l0 = a; l0 < b; l0 += W) {
+        const index_t nw = std::min<index_t>(W, s.count - l0);
+        for (index_t j = l0; j < l0 + nw && j < b - 1; ++j)
+          detail::coefficient_row<NodeK, Vel, Inj>(g, k, injection, c, j);
+        if (l0 == 0 || l0 + nw == s.count) detail::adi_rows_separate<W, true>(s, l0, nw, cw);
+        else detail::adi_rows_separate<W, false>(s, l0, nw, cw);
+      }
+    });
   });
 }
 
