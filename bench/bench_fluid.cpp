@@ -16,6 +16,8 @@
 //       with the two sweeps 72 + 2 * 49 = 170 B. (A fully fused step could not move less than
 //       reading P, K, phi, vsx, vsy and writing P, 48 B: the later performance issue's floor.)
 // The probe runs at the footprint of the arrays each benchmark streams.
+// The benchmarks' own arrays are staggered_vector, laid out as the product's node arrays
+// (array_stagger.hpp); 4 KiB-aligned ones made Thomas x and y at 4096^2 1.4-1.7x slower.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

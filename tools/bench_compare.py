@@ -158,8 +158,13 @@ def targets(results):
             if key not in fam or s > fam[key][0]:
                 fam[key] = (s, n)
         worst = min(fam.values())
+        # For reading it: how much the memory itself gained, the probe at that footprint.
+        two = results[worst[1]]["counters"].get("roofline_GBs", 0)
+        one = results[worst[1].replace("threads:2", "threads:1")]["counters"].get(
+            "roofline_GBs", 0)
+        probe = f", the probe there {two / one:.2f}x" if one > 0 and two > 0 else ""
         out.append(("2 threads vs 1 on the large kernels: >= 1.7x",
-                    f"lowest {worst[0]:.2f}x ({worst[1]})", worst[0] >= 1.7))
+                    f"lowest {worst[0]:.2f}x ({worst[1]}{probe})", worst[0] >= 1.7))
     one = results.get("BM_point_source_step/nx:100/threads:1/real_time")
     two = results.get("BM_point_source_step/nx:100/threads:2/real_time")
     if one and two:
