@@ -4,19 +4,23 @@
 #include <cstdint>
 #include <new>
 
+#include "hydrofrac/kernels/array_stagger.hpp"
+
 namespace hf::detail {
 
 namespace {
-constexpr std::size_t large = 16384;    // bytes from which blocks are staggered
-constexpr std::size_t page = 4096;      // the period of the offsets
-constexpr std::size_t step = 576;       // bytes between successive offsets (9 cache lines)
-constexpr std::size_t header = 64;      // room before the block for the raw pointer
+constexpr std::size_t large = 16384;  // bytes from which blocks are staggered
+constexpr auto page = static_cast<std::size_t>(stagger_period);
+constexpr auto step = static_cast<std::size_t>(stagger_step);
+constexpr std::size_t slots = page / 64;  // distinct cache-line offsets (step is 9 lines)
+constexpr std::size_t header = 64;        // room before the block for the raw pointer
 std::atomic<unsigned> next_slot{0};
 }  // namespace
 
 void* staggered_allocate(std::size_t bytes) {
   if (bytes < large) return ::operator new(bytes);
-  const std::size_t offset = (next_slot.fetch_add(1, std::memory_order_relaxed) % 64) * step % page;
+  const std::size_t offset =
+      (next_slot.fetch_add(1, std::memory_order_relaxed) % slots) * step % page;
   // raw .. raw + bytes + 2 page + header holds a block at offset (mod page) past raw + header.
   char* raw = static_cast<char*>(::operator new(bytes + 2 * page + header));
   const auto base = reinterpret_cast<std::uintptr_t>(raw) + header;

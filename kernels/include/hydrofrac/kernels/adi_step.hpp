@@ -2,7 +2,7 @@
 // lagged coefficients, then two half steps (Peaceman-Rachford or backward-Euler splitting),
 // each a batch of tridiagonal lines (pressure_adi.hpp); the coefficients are formed group by
 // group inside the x half step (adi_coefficients_and_x_half_step, the same bits as a
-// separate pass, 1.2-1.3x faster at 1024^2). Header-only, no allocation: the
+// separate pass, 1.15-1.2x faster at 1024^2). Header-only, no allocation: the
 // caller passes scratch of adi_step_scratch_size(nx, ny, slots) values. core's
 // PressureSolver is a thin owner over adi_step (boundary bookkeeping, schemes, checks).
 //

@@ -13,12 +13,18 @@
 
 namespace hf {
 
+// The period of the offsets and the step between successive arrays' starts [bytes]: nine
+// cache lines, so 64 distinct offsets, each cache-line aligned. Core's staggered_vector
+// hands them out in turn.
+inline constexpr std::ptrdiff_t stagger_period = 4096;
+inline constexpr std::ptrdiff_t stagger_step = 576;
+
 // Elements (of any type) between the starts of successive arrays of n elements carved from
-// one block: n rounded up to a multiple of 512 (4 KiB of doubles), plus 72 (576 B of
-// doubles, nine cache lines), so that successive starts differ by 576 B modulo 4 KiB
-// (64 distinct offsets) whatever n is and wherever the block starts.
+// one block: n rounded up to a multiple of 512 (stagger_period in doubles), plus 72
+// (stagger_step in doubles), so that for doubles successive starts differ by 576 B modulo
+// 4 KiB whatever n is and wherever the block starts.
 constexpr std::ptrdiff_t staggered_stride(std::ptrdiff_t n) {
-  constexpr std::ptrdiff_t period = 512, step = 72;
+  constexpr std::ptrdiff_t period = stagger_period / 8, step = stagger_step / 8;
   return (n + period - 1) / period * period + step;
 }
 
