@@ -14,8 +14,13 @@ target_link_libraries(hydrofrac_exec INTERFACE TBB::tbb)
 # if-convert the selects of a spring's force (broken bonds, zero length) and of the walls,
 # which it otherwise moves into branches it will not vectorise (the stencil force pass was
 # scalar without it). Neither reassociates or contracts arithmetic: the bits stay the same.
+# -ffp-contract=off keeps a * b + c two roundings. GCC's default for C++ (`fast`) fuses them
+# into an FMA wherever the target has one (-march=native), and whether it does depends on how
+# each call site was inlined: the same per-row code inlined into the one-thread loop and into
+# the TBB body gave different last bits (20 December). Costs nothing measurable on the
+# memory-bound kernels, up to 3-10 % on a cg iteration (back to back).
 target_compile_options(hydrofrac_exec INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd -fno-math-errno -fno-trapping-math>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd -fno-math-errno -fno-trapping-math -ffp-contract=off>)
 
 add_library(hydrofrac_kernels INTERFACE)
 add_library(hydrofrac::kernels ALIAS hydrofrac_kernels)

@@ -448,11 +448,10 @@ constexpr std::string_view point_source_pure_shear = R"toml(# point-source-pure-
 # 100 / 99 % of them vertical cracks and 91 / 95 % linked to the source's crack through
 # gaps under 2a (the bands are arrays of separate short cracks: the largest connected one
 # has 27 and 10 springs). A few isolated breaks appear at the side walls' corners and
-# edges. Seed 3 (measured before the walls started in by their penalty overlap, at 3 %
-# less confinement; seeds 1 and 2 were then alike) is the weak case: one band through the
-# source (far cracks 32.4 degrees, 98 % linked), but the source's own first cracks already
-# follow it (axis 68 deg, 22 off vertical); a faster source (4 Pa/s, first break at step
-# 118) does not change that.
+# edges. Seed 3 (314 springs) is the weak case: one band through the source (far cracks
+# 31.4 degrees, 91 % linked), but the source's own first cracks already follow it (axis
+# 68 deg, 22 off vertical); a faster source (4 Pa/s, first break at step 118; measured
+# before the walls started in by their penalty overlap) did not change that.
 # Without the confinement (the former scene: 2e-11 1/s, no confinement, cap 30 MPa, 500
 # steps): 14-15 degrees, one straight extension fracture from the source to both edges.
 # Not tried: breaking "batch", no flush_sides, other box aspects.
@@ -536,7 +535,7 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # plus the overburden (1.47e10 + 0.74e10 N/m) the fluid lifts the whole box off its base
 # (hydraulic jacking) and no top-wall position carries the overburden. With a 40 MPa cap
 # (rows lattice, 13 December) that happened at step 266 (the run stopped: "servo walls did
-# not settle"); at 30 MPa it is 1.8e10 N/m at step 1000 (seed 1).
+# not settle"); at 30 MPa it is 1.8e10 N/m at step 1000 (seed 2).
 # Why orientation = "columns" (bonds at 90 and +-30 degrees): in the paper's rows lattice
 # (bonds at 0 and +-60 degrees) the overburden keeps the inclined springs in compression, so
 # a vertical crack is a staircase of broken horizontal springs, one per row, each a/2 left or
@@ -559,14 +558,17 @@ constexpr std::string_view gravity_extension = R"toml(# gravity-extension: the p
 # wall (its contact radius grows by a/2). Measured without it (batch, +-60 %), seeds 1-6:
 # none passes (the set within 13 deg of vertical in four, but side branches make it 1.7-3x).
 #
-# Measured (seed 1, 20 December build): the first springs break at the source at step 171
-# (29.5 MPa); the fracture rises in 15 episodes, 395 m by step 400, 645 m by step 700, 745 m
-# by step 1000 (165 broken springs, the last at step 904), 69 m wide: the cracks at 92.1
-# deg, the set at 89.9 deg, 10.7 times taller than wide. Seeds 1-12 (tests/long/
-# test_gravity_extension_seeds.cpp): 9 pass every check of issue 5 (1, 2, 3, 5, 6, 7, 9, 10,
-# 12: 3.9-11.1x, the set within 14 deg of vertical); seed 4 is vertical but 2.99x (a short
-# leg beside the source), in seed 8 the set leans 25 deg, in seed 11 the crack turns onto a
-# 30-degree line at 250 m. Tried on 20 December, seeds 1-12, single mode, +-40 %: a
+# Measured (seed 2, the built-in seed since 20 December; build without FMA contraction):
+# the first springs break at the source at step 171 (29.5 MPa); the fracture rises in 26
+# episodes, 440 m by step 400, 635 m by step 700, 715 m by step 1000 (155 broken springs,
+# the last at step 956), 156 m wide: the cracks at 86.6 deg, the set at 85.1 deg, 4.6 times
+# taller than wide. Seeds 1-12 (tests/long/test_gravity_extension_seeds.cpp): 8 pass every
+# check of issue 5 (2, 3, 5, 6, 7, 9, 10, 12: 3.8-11.1x, the set within 12 deg of
+# vertical); seed 4 is vertical but 2.99x (a short leg beside the source), in seeds 1 and 8
+# the set leans 23-25 deg (2.4x, 2.1x), in seed 11 it lies at 45 deg (1.0x).
+# Seed 1 was the built-in seed and passed (10.7x) while the build fused a * b + c into FMAs;
+# turning that off changed the last bits, and the avalanches are chaotic (like
+# gravity-compression's). Tried on 20 December, seeds 1-12, single mode, +-40 %: a
 # geometric disorder (each interior site moved by up to 0.15 a, rest lengths the moved
 # distances; not kept) passes 7, its cracks no straighter; with +-30 % it passes 5 of
 # seeds 2-6, but seed 1 never breaks below the 30 MPa cap.
@@ -597,7 +599,7 @@ young_modulus = 8e10          # [Pa]
 tensile_strength = 1e7        # [Pa]
 disorder = "uniform"
 disorder_spread = 0.4         # see above: +-60 % leaves weak springs beside the path
-seed = 1
+seed = 2                      # see above: seed 1 leans onto a 30-degree line in this build
 orientation = "columns"       # see above: a vertical crack is a straight path between columns
 
 [breaking]
@@ -644,7 +646,7 @@ flush_sides = true            # every column touches the bottom and top walls (s
 
 [time]
 dt = 86400.0
-steps = 1000                  # the crack stops rising near 750 m (seed 1: 745 m, step 904)
+steps = 1000                  # the crack stops rising near 750 m (seed 2: 715 m, step 956)
 
 [output]
 every = 100

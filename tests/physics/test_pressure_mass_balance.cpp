@@ -123,10 +123,13 @@ TEST(PressureSources, HeldSourceFollowsRateAndCap) {
 TEST(PressureSources, UniformDilationFollowsTheSourceTerm) {
   // u_s = (d x, 0): div u_s = d, u_s . grad P = 0 on a uniform field, so eq. 9 gives
   // phi beta dP/dt = -(1 + beta P) d, i.e. 1 + beta P = exp(-d t / phi). The source is
-  // explicit (lagged), so the error is first order in dt.
+  // explicit (lagged), so the error is first order in dt. D = 1e-3 m^2/s (alpha = D dt / dx^2
+  // = 8e5 at 10 steps): the field stays uniform for any D, but with D = 1 (alpha 8e8) the
+  // solve's rounding, amplified by alpha, was 1-3 % of e20: with FMA contraction turned off
+  // it put the observed order below 0.9 (0.887; 0.922 with D = 1e-3 or 1e-6).
   const double dx = 0.05, d = 1e-12, t_end = 2e7;  // d t / phi = 1e-4: P ~ -2.2e5 Pa
   auto run = [&](int steps) {
-    PressureGrid g = uniform_grid(11, 9, dx, 1.0);
+    PressureGrid g = uniform_grid(11, 9, dx, 1e-3);
     for (index_t j = 0; j < 9; ++j)
       for (index_t i = 0; i < 11; ++i) g.vsx[g.node(i, j)] = d * i * dx;
     PressureSolver solver(fluid(), BoundaryConditions{}, {}, {});

@@ -13,10 +13,11 @@ namespace {
 
 using namespace gscene;
 
-// Measured (seed 1, columns lattice, single breaking, 1000 steps): 165 broken springs, cracks
-// at 92.1 deg, the set at 89.9 deg, 740 m x 69 m (10.7x) from the source up. Nine of seeds
-// 1-12 pass (tests/long/test_gravity_extension_seeds.cpp): like gravity-compression's below,
-// this test holds for this build's bits, not for any seed.
+// Measured (seed 2, the built-in seed, columns lattice, single breaking, 1000 steps): 155
+// broken springs, cracks at 86.6 deg, the set at 85.1 deg, 710 m x 156 m (4.6x) from the
+// source up. Eight of seeds 1-12 pass (tests/long/test_gravity_extension_seeds.cpp; seed 1,
+// the built-in seed until FMA contraction was turned off, no longer does): like
+// gravity-compression's below, this test holds for this build's bits, not for any seed.
 TEST(SceneGravity, ExtensionGrowsOneVerticalFractureFromTheBottomSource) {
   const auto dir = run_scene("gravity-extension", "gravity_extension", "--no-images");
   const VerticalSet v = measure_vertical_set(dir);

@@ -158,3 +158,19 @@ TEST(Views, AreTriviallyCopyable) {
 }
 
 }  // namespace
+
+// Code built against hydrofrac::exec does not fuse a * b + c into one rounding (its interface
+// sets -ffp-contract=off). With contraction GCC fuses or not depending on how a kernel was
+// inlined, so the same loop run by the plain one-thread loop and by TBB could differ in the
+// last bit (it did, 20 December: PressureSolver.StepBitIdenticalOnOneAndTwoThreads).
+static double multiply_add(double a, double b, double c) { return a * b + c; }
+
+TEST(Exec, FloatingPointIsNotContracted) {
+  volatile double a = 1.0 + std::ldexp(1.0, -30), b = 1.0 - std::ldexp(1.0, -30), c = -1.0;
+  // a * b = 1 - 2^-60 rounds to 1, so the unfused result is exactly 0; std::fma gives -2^-60.
+  EXPECT_EQ(std::fma(a, b, c), -std::ldexp(1.0, -60));
+  EXPECT_EQ(multiply_add(a, b, c), 0.0);
+  std::vector<double> x(64, double(a)), y(64, double(b)), z(64, double(c));
+  for (std::size_t i = 0; i < x.size(); ++i) z[i] = x[i] * y[i] + z[i];  // vectorised
+  for (double v : z) EXPECT_EQ(v, 0.0);
+}

@@ -512,6 +512,22 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
 
 }  // namespace detail
 
+namespace detail {
+// Work item q's part of the scratch of the separate-line sweep s (3 W values per element).
+template <int W, class T>
+inline T* separate_scratch(const AdiSweepT<T>& s, T* scratch, index_t q) {
+  return scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * s.length;
+}
+// The group of separate lines from l0 (W of them, fewer at the end of the sweep); the
+// sweep's first and last groups mask their missing neighbour lines.
+template <int W, class T>
+inline void adi_separate_group(const AdiSweepT<T>& s, index_t l0, T* cw) {
+  const index_t nw = std::min<index_t>(W, s.count - l0);
+  if (l0 == 0 || l0 + nw == s.count) adi_rows_separate<W, true>(s, l0, nw, cw);
+  else adi_rows_separate<W, false>(s, l0, nw, cw);
+}
+}  // namespace detail
+
 // The fused half step: the coefficients of each row are formed on the fly. Separate lines
 // (the x sweep) are eliminated W at a time in lockstep, adjacent lines (the y sweep) all of
 // a work item's lines together, row by row. The lines are dealt in contiguous runs to
@@ -551,13 +567,8 @@ void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
       if (last) detail::adi_rows_adjacent<true>(s, b, 1, cw);
       return;
     }
-    T* cw = scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * s.length;
-    for (index_t g = g0; g < g1; ++g) {
-      const index_t l0 = g * W;
-      const index_t nw = std::min<index_t>(W, s.count - l0);
-      if (l0 == 0 || l0 + nw == s.count) detail::adi_rows_separate<W, true>(s, l0, nw, cw);
-      else detail::adi_rows_separate<W, false>(s, l0, nw, cw);
-    }
+    T* cw = detail::separate_scratch<W>(s, scratch, q);
+    for (index_t g = g0; g < g1; ++g) detail::adi_separate_group<W>(s, g * W, cw);
   });
 }
 
@@ -596,13 +607,11 @@ void adi_coefficients_and_x_half_step(Space space, GridViewT<T> g, PressureCoeff
     parallel_for(space, slots, [=](index_t q) {
       index_t a, b;
       rows(q, a, b);
-      T* cw = scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * s.length;
+      T* cw = detail::separate_scratch<W>(s, scratch, q);
       for (index_t l0 = a; l0 < b; l0 += W) {
-        const index_t nw = std::min<index_t>(W, s.count - l0);
-        for (index_t j = l0; j < l0 + nw && j < b - 1; ++j)
+        for (index_t j = l0; j < std::min(l0 + W, b - 1); ++j)
           detail::coefficient_row<NodeK, Vel, Inj>(g, k, injection, c, j);
-        if (l0 == 0 || l0 + nw == s.count) detail::adi_rows_separate<W, true>(s, l0, nw, cw);
-        else detail::adi_rows_separate<W, false>(s, l0, nw, cw);
+        detail::adi_separate_group<W>(s, l0, cw);
       }
     });
   });
