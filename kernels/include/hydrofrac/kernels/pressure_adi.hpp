@@ -510,9 +510,6 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
   }
 }
 
-}  // namespace detail
-
-namespace detail {
 // Work item q's part of the scratch of the separate-line sweep s (3 W values per element).
 template <int W, class T>
 inline T* separate_scratch(const AdiSweepT<T>& s, T* scratch, index_t q) {
@@ -526,6 +523,7 @@ inline void adi_separate_group(const AdiSweepT<T>& s, index_t l0, T* cw) {
   if (l0 == 0 || l0 + nw == s.count) adi_rows_separate<W, true>(s, l0, nw, cw);
   else adi_rows_separate<W, false>(s, l0, nw, cw);
 }
+
 }  // namespace detail
 
 // The fused half step: the coefficients of each row are formed on the fly. Separate lines
