@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -44,12 +45,15 @@ inline fs::path run_scene(const std::string& scene, const std::string& tag,
   return dir;
 }
 
-// Runs built-in scene `name` with its strength-disorder seed (the text's `seed = 1` line) set
-// to `seed`, from a copy of its text under the run root; returns the run directory.
+// Runs built-in scene `name` with its strength-disorder seed (the text's one `seed = N` line,
+// comment included) set to `seed`, from a copy of its text under the run root; returns the
+// run directory.
 inline fs::path run_builtin_seed(const std::string& name, int seed, const std::string& args = "") {
   const std::string text(hf::builtin_scene_text(name));
-  const std::regex seed_line("\nseed = 1\n");
-  EXPECT_TRUE(std::regex_search(text, seed_line)) << name << " has no 'seed = 1' line";
+  const std::regex seed_line("\nseed = [0-9]+[^\n]*\n");
+  const auto lines = std::distance(std::sregex_iterator(text.begin(), text.end(), seed_line),
+                                   std::sregex_iterator());
+  EXPECT_EQ(lines, 1) << name << " needs exactly one 'seed = N' line";
   std::string tag = name + "_seed" + std::to_string(seed);
   std::replace(tag.begin(), tag.end(), '-', '_');
   const fs::path file = run_root() / (tag + ".toml");
