@@ -599,7 +599,7 @@ young_modulus = 8e10          # [Pa]
 tensile_strength = 1e7        # [Pa]
 disorder = "uniform"
 disorder_spread = 0.4         # see above: +-60 % leaves weak springs beside the path
-seed = 2                      # see above: seed 1 leans onto a 30-degree line in this build
+seed = 2                      # see above: seed 1's set leans 23 deg in this build
 orientation = "columns"       # see above: a vertical crack is a straight path between columns
 
 [breaking]
