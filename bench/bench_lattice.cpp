@@ -18,6 +18,7 @@
 //     3 bonds x (rest 8 + k 8 + broken 1) = 51 B (no indices: neighbours and bonds are fixed
 //     offsets)                                                                   -> 108 B;
 //     with a direction d (F . d, as cg runs it) + dx, dy 16 B                    -> 124 B.
+//   the same at T = float (BM_stencil_forces_float): 56 B.
 //   sor sweep (all colours), per particle: lattice_forces' 159 B + flags 1 + x, y written 16
 //                                                                                 -> 176 B;
 //     sor colour sweep: the same 176 B per member of the colour (its neighbours' positions
@@ -30,12 +31,14 @@
 //   cg iteration on the stencil path: the two force evaluations at 124 B each    -> 490 B.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
 
 #include "hydrofrac/core/bench_r1.hpp"
+#include "hydrofrac/core/float_lattice.hpp"
 #include "hydrofrac/core/mechanics.hpp"
 #include "hydrofrac/exec/exec.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
@@ -129,6 +132,33 @@ void BM_stencil_forces(benchmark::State& state) {
   hfbench::report_bandwidth(state, p.n, 108.0, probe_size(p.n), threads);
 }
 BENCHMARK(BM_stencil_forces)->Apply(lattice_sizes);
+
+// The stencil force at T = float, the kernels' other scalar type (the product runs double).
+// Minimal traffic per particle: x, y, fext_x, fext_y, radius read (20 B), fx, fy written
+// (8 B), flags 1 B, 3 bonds x (rest 4 + k 4 + broken 1) = 27 B -> 56 B. Also reports the
+// error of its forces against the double kernel on the same state, over k a (the unit of
+// the relaxation tolerance, max |F| / (k a)) and over the largest double force.
+void BM_stencil_forces_float(benchmark::State& state) {
+  const LatticeBench l(state);
+  const auto& [threads, scope, r, p, b, inc] = l;
+  if (inc.lattice.nx == 0) state.SkipWithError("not a perfect lattice");
+  FloatLattice fl(r.lattice);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(stencil_forces_max_dot(
+        Threads{}, fl.p, fl.b, inc, WallsT<float>{}, BodyForceT<float>{},
+        static_cast<const float*>(nullptr), static_cast<const float*>(nullptr)));
+  stencil_forces(Threads{}, p, b, inc, Walls{}, BodyForce{});
+  double err = 0, fmax = 0;
+  for (index_t q = 0; q < p.n; ++q) {
+    if (p.flags[q] & particle_fixed) continue;
+    err = std::max({err, std::fabs(fl.fx[q] - p.fx[q]), std::fabs(fl.fy[q] - p.fy[q])});
+    fmax = std::max({fmax, std::fabs(p.fx[q]), std::fabs(p.fy[q])});
+  }
+  state.counters["err_over_ka"] = err / (b.k[0] * b.rest[0]);
+  state.counters["err_over_fmax"] = err / fmax;
+  hfbench::report_bandwidth(state, p.n, 56.0, probe_size(p.n), threads);
+}
+BENCHMARK(BM_stencil_forces_float)->Apply(lattice_sizes);
 
 // LatticeBench with the sor colouring.
 struct SorBench : LatticeBench {

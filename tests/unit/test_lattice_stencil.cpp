@@ -2,15 +2,18 @@
 // lattice is recognised (and anything else is not), and the stencil pass gives the same bits
 // as the two-pass CSR form (bond_forces + gather_bond_forces_max_dot) on random broken bonds,
 // walls, body force, fext and fixed particles, odd and even nx and ny, both row shifts, on
-// Serial and on Threads with 1 and 2 threads; Mechanics' cg relaxation takes it, same bits.
+// Serial and on Threads with 1 and 2 threads, in double and in float; Mechanics' cg
+// relaxation takes it, same bits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "hydrofrac/core/float_lattice.hpp"
 #include "hydrofrac/core/lattice_builder.hpp"
 #include "hydrofrac/core/mechanics.hpp"
 #include "hydrofrac/exec/exec.hpp"
@@ -193,6 +196,50 @@ TEST(LatticeStencil, SameBitsAsTheTwoPassCsrForm) {
     Lattice L = random_lattice(nxy[0], nxy[1], seed++);
     check_stencil_matches_csr(L, seed++);
   }
+}
+
+// The kernels at T = float (the product runs double; bench_lattice measures both): the
+// stencil pass gives the float CSR form's bits too, on Serial and on one and two threads.
+TEST(LatticeStencil, SameBitsInFloat) {
+  Lattice L = random_lattice(300, 19, 77);
+  const IncidenceView inc = L.bonds.incidence();
+  ASSERT_GT(inc.lattice.nx, 0);
+  IncidenceView csr = inc;
+  csr.lattice = {};
+  const Walls wd = walls_for(L);
+  WallsT<float> w;
+  w.left = float(wd.left), w.right = float(wd.right), w.bottom = float(wd.bottom);
+  w.top = float(wd.top), w.k = float(wd.k), w.active = wd.active;
+  const BodyForceT<float> g{1e-5f, -2e-4f};
+  FloatLattice fl(L);
+  std::vector<float> dx(fl.x.size()), dy(fl.x.size()), scale(fl.b.n);
+  for (std::size_t q = 0; q < dx.size(); ++q) dx[q] = 0.1f * float(q % 7), dy[q] = -0.3f;
+  auto run = [&](auto sp, bool stencil) {
+    std::fill(fl.fx.begin(), fl.fx.end(), 0.f);
+    if (stencil) return stencil_forces_max_dot(sp, fl.p, fl.b, inc, w, g, dx.data(), dy.data());
+    bond_forces(sp, fl.p, fl.b, scale.data());
+    return gather_bond_forces_max_dot(sp, fl.p, fl.b, csr, scale.data(), w, g, dx.data(),
+                                      dy.data());
+  };
+  const MaxDot<float> ref = run(Serial{}, false);
+  const std::vector<float> fx = fl.fx, fy = fl.fy;
+  auto expect_same = [&](MaxDot<float> m, const char* what) {
+    for (std::size_t q = 0; q < fx.size(); ++q) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(fl.fx[q]), std::bit_cast<std::uint32_t>(fx[q]))
+          << what << " fx, particle " << q;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(fl.fy[q]), std::bit_cast<std::uint32_t>(fy[q]))
+          << what << " fy, particle " << q;
+    }
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(m.max), std::bit_cast<std::uint32_t>(ref.max));
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(m.dot), std::bit_cast<std::uint32_t>(ref.dot));
+  };
+  EXPECT_GT(ref.max, 0.f);
+  expect_same(run(Serial{}, true), "Serial");
+  for (int threads : {1, 2}) {
+    set_thread_count(threads);
+    expect_same(run(Threads{0}, true), threads == 1 ? "1 thread" : "2 threads");
+  }
+  set_thread_count(0);
 }
 
 // A lattice whose row 0 is an odd row of build_lattice (shift0 = 1): build_lattice(nx, ny + 1)
