@@ -6,6 +6,7 @@ and check the performance targets of the performance issue on figures from this 
     tools/bench_compare.py --all           # also the long cases (sor at nx = 316, 10^6
                                            # particle time to solution, full scene run)
     tools/bench_compare.py --filter lattice_forces
+    tools/bench_compare.py --repetitions 3 # each benchmark's fastest of three (~3x as long)
     tools/bench_compare.py --results r.json    # compare saved results, run nothing
     tools/bench_compare.py --update        # write the results as the new baseline
 
@@ -32,7 +33,7 @@ SUITES = ["bench_memory", "bench_foundation", "bench_lattice", "bench_coupling",
 UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
 
 
-def run_suites(build, run_all, name_filter, min_time):
+def run_suites(build, run_all, name_filter, min_time, repetitions=1):
     results = {}
     for suite in SUITES:
         exe = os.path.join(build, "bench", suite)
@@ -43,6 +44,8 @@ def run_suites(build, run_all, name_filter, min_time):
             out = tmp.name
         cmd = [exe, f"--benchmark_out={out}", "--benchmark_out_format=json",
                f"--benchmark_min_time={min_time}"]
+        if repetitions > 1 and suite != "bench_memory":  # peak RSS: the first run only
+            cmd.append(f"--benchmark_repetitions={repetitions}")
         if name_filter:
             cmd.append(f"--benchmark_filter={name_filter}")
         elif not run_all:
@@ -59,7 +62,11 @@ def run_suites(build, run_all, name_filter, min_time):
         for b in data.get("benchmarks", []):
             if b.get("run_type") == "aggregate" or b.get("error_occurred"):
                 continue
-            results[b["name"]] = normalise(b)
+            # Of repeated runs the fastest counts: on a shared machine a disturbance only
+            # slows a run down (the roofline probe is a best-of too).
+            r = normalise(b)
+            if b["name"] not in results or r["real_time_ns"] < results[b["name"]]["real_time_ns"]:
+                results[b["name"]] = r
     return results
 
 
@@ -203,6 +210,8 @@ def main():
     ap.add_argument("--all", action="store_true", help="include the long benchmarks")
     ap.add_argument("--filter", default="", help="Google Benchmark filter regex")
     ap.add_argument("--min-time", default="0.3", help="seconds per benchmark (default 0.3)")
+    ap.add_argument("--repetitions", type=int, default=1,
+                    help="run each benchmark this many times and keep the fastest")
     ap.add_argument("--results", help="compare these saved results instead of running")
     ap.add_argument("--save", help="also write this run's results to this file")
     ap.add_argument("--update", action="store_true", help="write results as the baseline")
@@ -212,7 +221,7 @@ def main():
         with open(a.results) as f:
             results = json.load(f)["benchmarks"]
     else:
-        results = run_suites(a.build, a.all, a.filter, a.min_time)
+        results = run_suites(a.build, a.all, a.filter, a.min_time, a.repetitions)
     baseline = {}
     if os.path.exists(a.baseline):
         with open(a.baseline) as f:
