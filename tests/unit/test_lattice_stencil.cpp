@@ -25,7 +25,8 @@ namespace {
 
 using namespace hf;
 
-std::uint64_t bits(real v) { return std::bit_cast<std::uint64_t>(v); }
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+std::uint32_t bits(float v) { return std::bit_cast<std::uint32_t>(v); }
 
 // build_lattice(nx, ny) perturbed: random positions, rest lengths, stiffnesses, broken bonds
 // (1 in 7, some of them compressed so they repel), external forces, a few fixed particles,
@@ -57,24 +58,35 @@ Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed) {
 }
 
 // Walls cutting into the first and last columns and rows.
-Walls walls_for(const Lattice& L) {
+template <class T = real>
+WallsT<T> walls_for(const Lattice& L) {
   const Extent e = lattice_extent(L.particles);
-  Walls w;
-  w.left = e.xmin + 0.3;
-  w.right = e.xmax - 0.3;
-  w.bottom = e.ymin + 0.3;
-  w.top = e.ymax - 0.3;
-  w.k = 3.0;
+  WallsT<T> w;
+  w.left = T(e.xmin + 0.3);
+  w.right = T(e.xmax - 0.3);
+  w.bottom = T(e.ymin + 0.3);
+  w.top = T(e.ymax - 0.3);
+  w.k = T(3.0);
   w.active = wall_left | wall_right | wall_bottom | wall_top;
   return w;
 }
 
+// A random direction d, components in [-0.5, 0.5).
+template <class T>
+void random_direction(std::uint64_t seed, std::vector<T>& dx, std::vector<T>& dy) {
+  std::mt19937_64 r(seed);
+  for (auto* v : {&dx, &dy})
+    for (T& d : *v) d = static_cast<T>(static_cast<real>(r() >> 11) * 0x1.0p-53 - 0.5);
+}
+
+template <class T>
 struct Forces {
-  std::vector<real> fx, fy;
-  MaxDot<real> md, md_no_d;
+  std::vector<T> fx, fy;
+  MaxDot<T> md, md_no_d;
 };
 
-void expect_same_bits(const Forces& a, const Forces& b, const char* what) {
+template <class T>
+void expect_same_bits(const Forces<T>& a, const Forces<T>& b, const char* what) {
   ASSERT_EQ(a.fx.size(), b.fx.size());
   for (std::size_t q = 0; q < a.fx.size(); ++q) {
     ASSERT_EQ(bits(a.fx[q]), bits(b.fx[q])) << what << " fx, particle " << q;
@@ -87,23 +99,22 @@ void expect_same_bits(const Forces& a, const Forces& b, const char* what) {
 }
 
 // The two-pass CSR form (the reference) or the stencil pass, with and without a direction d.
-template <class Space>
-Forces forces(Space sp, Lattice& L, IncidenceView inc, const Walls& w, const BodyForce& g,
-              const std::vector<real>& dx, const std::vector<real>& dy, bool stencil) {
-  auto p = L.particles.view();
-  auto b = L.bonds.view();
-  std::vector<real> scale(b.n);
-  Forces f;
-  auto eval = [&](const real* ddx, const real* ddy) {
+template <class Space, class T>
+Forces<T> forces(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                 const WallsT<T>& w, const BodyForceT<T>& g, const std::vector<T>& dx,
+                 const std::vector<T>& dy, bool stencil) {
+  std::vector<T> scale(b.n);
+  Forces<T> f;
+  auto eval = [&](const T* ddx, const T* ddy) {
     if (stencil) return stencil_forces_max_dot(sp, p, b, inc, w, g, ddx, ddy);
     bond_forces(sp, p, b, scale.data());
     return gather_bond_forces_max_dot(sp, p, b, inc, scale.data(), w, g, ddx, ddy);
   };
   f.md_no_d = eval(nullptr, nullptr);
-  std::fill(L.particles.fx.begin(), L.particles.fx.end(), 0.0);
+  std::fill(p.fx, p.fx + p.n, T(0));
   f.md = eval(dx.data(), dy.data());
-  f.fx = L.particles.fx;
-  f.fy = L.particles.fy;
+  f.fx.assign(p.fx, p.fx + p.n);
+  f.fy.assign(p.fy, p.fy + p.n);
   return f;
 }
 
@@ -112,19 +123,19 @@ void check_stencil_matches_csr(Lattice& L, std::uint64_t seed) {
   ASSERT_GT(inc.lattice.nx, 0);
   const Walls w = walls_for(L);
   const BodyForce g{1e-5, -2e-4};
-  std::mt19937_64 r(seed);
   std::vector<real> dx(L.particles.size()), dy(L.particles.size());
-  for (auto* v : {&dx, &dy})
-    for (real& d : *v) d = static_cast<real>(r() >> 11) * 0x1.0p-53 - 0.5;
+  random_direction(seed, dx, dy);
   IncidenceView csr = inc;
   csr.lattice = {};
-  const Forces ref = forces(Serial{}, L, csr, w, g, dx, dy, false);
-  expect_same_bits(forces(Serial{}, L, inc, w, g, dx, dy, true), ref, "Serial");
+  const ParticleView p = L.particles.view();
+  const BondView b = L.bonds.view();
+  const Forces<real> ref = forces(Serial{}, p, b, csr, w, g, dx, dy, false);
+  expect_same_bits(forces(Serial{}, p, b, inc, w, g, dx, dy, true), ref, "Serial");
   for (int threads : {1, 2}) {
     set_thread_count(threads);
-    expect_same_bits(forces(Threads{0}, L, inc, w, g, dx, dy, true), ref,
+    expect_same_bits(forces(Threads{0}, p, b, inc, w, g, dx, dy, true), ref,
                      threads == 1 ? "Threads, 1 thread" : "Threads, 2 threads");
-    expect_same_bits(forces(Threads{0}, L, csr, w, g, dx, dy, false), ref, "CSR on Threads");
+    expect_same_bits(forces(Threads{0}, p, b, csr, w, g, dx, dy, false), ref, "CSR on Threads");
     // relax's entry point takes the stencil exactly when the incidence describes a lattice
     RelaxScratch scratch{};
     std::vector<real> scale(L.bonds.size());
@@ -206,38 +217,18 @@ TEST(LatticeStencil, SameBitsInFloat) {
   ASSERT_GT(inc.lattice.nx, 0);
   IncidenceView csr = inc;
   csr.lattice = {};
-  const Walls wd = walls_for(L);
-  WallsT<float> w;
-  w.left = float(wd.left), w.right = float(wd.right), w.bottom = float(wd.bottom);
-  w.top = float(wd.top), w.k = float(wd.k), w.active = wd.active;
+  const WallsT<float> w = walls_for<float>(L);
   const BodyForceT<float> g{1e-5f, -2e-4f};
   FloatLattice fl(L);
-  std::vector<float> dx(fl.x.size()), dy(fl.x.size()), scale(fl.b.n);
-  for (std::size_t q = 0; q < dx.size(); ++q) dx[q] = 0.1f * float(q % 7), dy[q] = -0.3f;
-  auto run = [&](auto sp, bool stencil) {
-    std::fill(fl.fx.begin(), fl.fx.end(), 0.f);
-    if (stencil) return stencil_forces_max_dot(sp, fl.p, fl.b, inc, w, g, dx.data(), dy.data());
-    bond_forces(sp, fl.p, fl.b, scale.data());
-    return gather_bond_forces_max_dot(sp, fl.p, fl.b, csr, scale.data(), w, g, dx.data(),
-                                      dy.data());
-  };
-  const MaxDot<float> ref = run(Serial{}, false);
-  const std::vector<float> fx = fl.fx, fy = fl.fy;
-  auto expect_same = [&](MaxDot<float> m, const char* what) {
-    for (std::size_t q = 0; q < fx.size(); ++q) {
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(fl.fx[q]), std::bit_cast<std::uint32_t>(fx[q]))
-          << what << " fx, particle " << q;
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(fl.fy[q]), std::bit_cast<std::uint32_t>(fy[q]))
-          << what << " fy, particle " << q;
-    }
-    EXPECT_EQ(std::bit_cast<std::uint32_t>(m.max), std::bit_cast<std::uint32_t>(ref.max));
-    EXPECT_EQ(std::bit_cast<std::uint32_t>(m.dot), std::bit_cast<std::uint32_t>(ref.dot));
-  };
-  EXPECT_GT(ref.max, 0.f);
-  expect_same(run(Serial{}, true), "Serial");
+  std::vector<float> dx(fl.x.size()), dy(fl.x.size());
+  random_direction(78, dx, dy);
+  const Forces<float> ref = forces(Serial{}, fl.p, fl.b, csr, w, g, dx, dy, false);
+  EXPECT_GT(ref.md.max, 0.f);
+  expect_same_bits(forces(Serial{}, fl.p, fl.b, inc, w, g, dx, dy, true), ref, "Serial");
   for (int threads : {1, 2}) {
     set_thread_count(threads);
-    expect_same(run(Threads{0}, true), threads == 1 ? "1 thread" : "2 threads");
+    expect_same_bits(forces(Threads{0}, fl.p, fl.b, inc, w, g, dx, dy, true), ref,
+                     threads == 1 ? "1 thread" : "2 threads");
   }
   set_thread_count(0);
 }
