@@ -16,3 +16,10 @@ foreach(src IN LISTS _bench_srcs)
     target_link_libraries(${name} PRIVATE hydrofrac::core)
   endif()
 endforeach()
+
+if(HYDROFRAC_BUILD_TESTS)  # the probes are checked in the release test run
+  add_test(NAME bench.probes
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bench_foundation>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_probes.cmake)
+  set_tests_properties(bench.probes PROPERTIES LABELS "bench")
+endif()

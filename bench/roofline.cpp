@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -44,7 +45,44 @@ double measure_triad(std::size_t n, int threads) {
   return best;
 }
 
+// Adds of 1 in a dependent chain, `n` of them; returns the sum so nothing is dropped.
+std::uint64_t add_chain(std::uint64_t n) {
+  std::uint64_t x = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+#if defined(__x86_64__)
+    asm volatile("add $1, %0" : "+r"(x));
+#elif defined(__aarch64__)
+    asm volatile("add %0, %0, #1" : "+r"(x));
+#endif
+  }
+  return x;
+}
+
 }  // namespace
+
+double core_clock_hz() {
+#if defined(__x86_64__) || defined(__aarch64__)
+  using clock = std::chrono::steady_clock;
+  std::uint64_t n = 1 << 16;
+  for (;;) {  // a chain long enough for ~10 ms
+    const auto t0 = clock::now();
+    benchmark::DoNotOptimize(add_chain(n));
+    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
+    if (dt > 0.01 || n > (std::uint64_t{1} << 40)) break;
+    n *= 2;
+  }
+  double best = 0;
+  for (int sample = 0; sample < 3; ++sample) {
+    const auto t0 = clock::now();
+    benchmark::DoNotOptimize(add_chain(n));
+    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
+    best = std::max(best, static_cast<double>(n) / dt);
+  }
+  return best;
+#else
+  return 0;
+#endif
+}
 
 double triad_bandwidth(std::size_t n, int threads) {
   static std::mutex m;
@@ -67,6 +105,7 @@ void report_bandwidth(benchmark::State& state, double items_per_iter, double byt
   state.counters["bw_fraction"] = benchmark::Counter(
       items_per_iter * bytes_per_item / probe, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = threads;
+  if (const double hz = core_clock_hz(); hz > 0) state.counters["core_GHz"] = hz * 1e-9;
 }
 
 ThreadScope::ThreadScope(int n) { hf::set_thread_count(n); }

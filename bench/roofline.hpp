@@ -1,6 +1,9 @@
 // The roofline probe: this machine's streaming bandwidth (a STREAM triad a = b + s*c over
-// the execution layer), measured in the same process as the kernels it judges.
-// Kernel benchmarks call report_bandwidth() to publish bytes/s and their fraction of it.
+// the execution layer), measured in the same process as the kernels it judges; and the clock
+// probe: the calling core's effective clock at the moment, so that a kernel held by its
+// arithmetic rather than by memory can be read against how fast the core was running.
+// Kernel benchmarks call report_bandwidth() to publish bytes/s, their fraction of the
+// bandwidth and the clock.
 #pragma once
 #include <cstddef>
 
@@ -13,10 +16,17 @@ namespace hfbench {
 // Measured once per (n, threads) and cached for the process.
 double triad_bandwidth(std::size_t n, int threads);
 
+// The calling core's effective clock [Hz]: a chain of dependent integer adds (one cycle each
+// on current x86-64 and AArch64 cores; the loop's own counter and branch run beside it), best
+// of three 10 ms samples. Measured afresh at every call: on a shared VM it changes within
+// minutes. 0 on targets without the inline assembly.
+double core_clock_hz();
+
 // Publishes, per iteration of `state`, the counters
 //   bytes_per_second (via SetBytesProcessed), items_per_second (via SetItemsProcessed),
 //   roofline_GBs  - the probe's bandwidth in the same configuration,
-//   bw_fraction   - achieved bytes/s over the probe's.
+//   bw_fraction   - achieved bytes/s over the probe's,
+//   core_GHz      - core_clock_hz() just after the timed loop (omitted where it is 0).
 // `bytes_per_item` is the minimal traffic the kernel must move per item (documented at
 // each benchmark); the probe runs at a size of `probe_doubles` per array.
 void report_bandwidth(benchmark::State& state, double items_per_iter, double bytes_per_item,

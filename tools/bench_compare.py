@@ -13,8 +13,10 @@ and check the performance targets of the performance issue on figures from this 
 Columns: time is the wall time per iteration; 'vs base' is baseline time / this time
 (> 1: faster than the baseline); bw is the fraction of the roofline probe's bandwidth (STREAM
 triad, measured in the same process at the same thread count) for the minimal traffic each
-benchmark documents. Ratios, not absolute times, are what carry between runs on a shared,
-noisy machine. Exit status 1 if a target fails (not if a benchmark is slower than baseline).
+benchmark documents; GHz is the core's effective clock just after the benchmark (a chain of
+dependent adds, one cycle each), which on a shared VM changes within minutes and sets the
+speed of every kernel held by its arithmetic. Ratios, not absolute times, are what carry
+between runs on a shared, noisy machine. Exit status 1 if a target fails (not if a benchmark is slower than baseline).
 """
 import argparse
 import json
@@ -88,7 +90,8 @@ def fmt_time(ns):
 
 
 def table(results, baseline):
-    print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}")
+    print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}"
+          f" {'GHz':>5s}")
     for name in sorted(results):
         r = results[name]
         base = baseline.get(name)
@@ -96,7 +99,15 @@ def table(results, baseline):
         ratio = f"{base['real_time_ns'] / r['real_time_ns']:7.2f}x" if base else "-"
         bw = r["counters"].get("bw_fraction")
         bw_txt = f"{bw:6.2f}" if bw is not None else ""
-        print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}")
+        ghz = r["counters"].get("core_GHz")
+        ghz_txt = f"{ghz:5.2f}" if ghz is not None else ""
+        print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}"
+              f" {ghz_txt:>5s}")
+    clocks = sorted(r["counters"]["core_GHz"] for r in results.values()
+                    if "core_GHz" in r["counters"])
+    if clocks:
+        print(f"\ncore clock over the run: {clocks[0]:.2f}-{clocks[-1]:.2f} GHz, "
+              f"median {clocks[len(clocks) // 2]:.2f} ({len(clocks)} benchmarks)")
 
 
 def find(results, pattern):
@@ -170,6 +181,10 @@ def targets(results):
         one = results[worst[1].replace("threads:2", "threads:1")]["counters"].get(
             "roofline_GBs", 0)
         probe = f", the probe there {two / one:.2f}x" if one > 0 and two > 0 else ""
+        c1 = results[worst[1].replace("threads:2", "threads:1")]["counters"].get("core_GHz")
+        c2 = results[worst[1]]["counters"].get("core_GHz")
+        if c1 and c2:
+            probe += f", core {c1:.2f} / {c2:.2f} GHz"
         out.append(("2 threads vs 1 on the large kernels: >= 1.7x",
                     f"lowest {worst[0]:.2f}x ({worst[1]}{probe})", worst[0] >= 1.7))
     one = results.get("BM_point_source_step/nx:100/threads:1/real_time")
