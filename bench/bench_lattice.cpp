@@ -272,6 +272,7 @@ void BM_bench_r1(benchmark::State& state) {
   state.counters["disp_crit_iter"] = rep.displacement_criterion_iteration;
   state.counters["probe_ux"] = ux;
   state.counters["energy"] = energy;
+  hfbench::report_clock(state);
 }
 BENCHMARK(BM_bench_r1)
     ->ArgNames({"nx", "scheme", "threads"})

@@ -47,6 +47,7 @@ void BM_dry_step(benchmark::State& state) {
   for (auto _ : state) evals += sim.step().force_evaluations;
   state.counters["force_evals_per_step"] = evals / state.iterations();
   state.counters["has_grid"] = sim.has_fluid();
+  hfbench::report_clock(state);
 }
 
 // The same work through the lattice API alone.
@@ -64,6 +65,7 @@ void BM_dry_kernels(benchmark::State& state) {
     evals += m.relax().force_evaluations;
   }
   state.counters["force_evals_per_step"] = evals / state.iterations();
+  hfbench::report_clock(state);
 }
 
 BENCHMARK(BM_dry_step)->ArgNames({"nx", "threads"})->ArgsProduct({{100, 316}, {1, 2}})
@@ -86,6 +88,7 @@ void BM_point_source_step(benchmark::State& state) {
   state.counters["particles"] = sim.particles().size();
   state.counters["force_evals_per_step"] = evals / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
+  hfbench::report_clock(state);
 }
 BENCHMARK(BM_point_source_step)->ArgNames({"nx", "threads"})->ArgsProduct({{100}, {1, 2}})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
@@ -115,6 +118,7 @@ void BM_point_source_run(benchmark::State& state) {
   const double steps = static_cast<double>(state.range(0));
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["steps"] = steps;
+  hfbench::report_clock(state);
 }
 BENCHMARK(BM_point_source_run)->ArgNames({"steps", "threads"})->ArgsProduct({{150}, {1, 2}})
     ->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);

@@ -105,6 +105,10 @@ void report_bandwidth(benchmark::State& state, double items_per_iter, double byt
   state.counters["bw_fraction"] = benchmark::Counter(
       items_per_iter * bytes_per_item / probe, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["threads"] = threads;
+  report_clock(state);
+}
+
+void report_clock(benchmark::State& state) {
   if (const double hz = core_clock_hz(); hz > 0) state.counters["core_GHz"] = hz * 1e-9;
 }
 

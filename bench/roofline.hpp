@@ -22,11 +22,15 @@ double triad_bandwidth(std::size_t n, int threads);
 // minutes. 0 on targets without the inline assembly.
 double core_clock_hz();
 
+// Publishes core_clock_hz() as the counter core_GHz (nothing where it is 0). Benchmarks with
+// no bandwidth to report (time to solution, whole steps and runs) call it alone.
+void report_clock(benchmark::State& state);
+
 // Publishes, per iteration of `state`, the counters
 //   bytes_per_second (via SetBytesProcessed), items_per_second (via SetItemsProcessed),
 //   roofline_GBs  - the probe's bandwidth in the same configuration,
 //   bw_fraction   - achieved bytes/s over the probe's,
-//   core_GHz      - core_clock_hz() just after the timed loop (omitted where it is 0).
+//   core_GHz      - report_clock(): core_clock_hz() just after the timed loop.
 // `bytes_per_item` is the minimal traffic the kernel must move per item (documented at
 // each benchmark); the probe runs at a size of `probe_doubles` per array.
 void report_bandwidth(benchmark::State& state, double items_per_iter, double bytes_per_item,
