@@ -89,6 +89,12 @@ def fmt_time(ns):
     return f"{ns:8.0f} ns"
 
 
+def clock_readings(results):
+    """The clock probe's readings over the run [GHz], ascending."""
+    return sorted(r["counters"]["core_GHz"] for r in results.values()
+                  if "core_GHz" in r["counters"])
+
+
 def table(results, baseline):
     print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}"
           f" {'GHz':>5s}")
@@ -103,8 +109,7 @@ def table(results, baseline):
         ghz_txt = f"{ghz:5.2f}" if ghz is not None else ""
         print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}"
               f" {ghz_txt:>5s}")
-    clocks = sorted(r["counters"]["core_GHz"] for r in results.values()
-                    if "core_GHz" in r["counters"])
+    clocks = clock_readings(results)
     if clocks:
         print(f"\ncore clock over the run: {clocks[0]:.2f}-{clocks[-1]:.2f} GHz, "
               f"median {clocks[len(clocks) // 2]:.2f} ({len(clocks)} benchmarks)")
@@ -243,6 +248,11 @@ def main():
             baseline = json.load(f)["benchmarks"]
     table(results, baseline)
     print("\nTargets (figures from this run):")
+    clocks = clock_readings(results)
+    if clocks:  # the targets are defined on a quiet machine: say whether this run was one
+        quiet = clocks[-1] <= 1.15 * clocks[0]
+        print(f"  {'quiet' if quiet else 'NOT QUIET'}: the clock probe read "
+              f"{clocks[0]:.2f}-{clocks[-1]:.2f} GHz over the run (quiet: within 15 %)")
     failed = False
     for title, measured, ok in targets(results):
         mark = "  -  " if ok is None else ("PASS " if ok else "FAIL ")
