@@ -15,8 +15,10 @@ Columns: time is the wall time per iteration; 'vs base' is baseline time / this 
 triad, measured in the same process at the same thread count) for the minimal traffic each
 benchmark documents; GHz is the core's effective clock just after the benchmark (a chain of
 dependent adds, one cycle each), which on a shared VM changes within minutes and sets the
-speed of every kernel held by its arithmetic. Ratios, not absolute times, are what carry
-between runs on a shared, noisy machine. Exit status 1 if a target fails (not if a benchmark is slower than baseline).
+speed of every kernel held by its arithmetic. The targets are defined on a quiet machine: the
+run counts as quiet if every clock reading lies within 15 % of the lowest. Ratios, not
+absolute times, are what carry between runs on a shared, noisy machine. Exit status 1 if a
+target fails (not if a benchmark is slower than baseline).
 """
 import argparse
 import json
