@@ -19,30 +19,38 @@ void triad(double* a, const double* b, const double* c, double s, hf::index_t n)
   hf::parallel_for(sp, n, [=](hf::index_t i) { a[i] = b[i] + s * c[i]; });
 }
 
+// Best rate [units/s] of run(reps), which does `reps` units of work: reps doubles from
+// `reps` until one call takes over `min_seconds` (or passes `max_reps`), then the best of
+// `samples` timed calls at that count.
+template <class Run>
+double best_rate(Run run, std::uint64_t reps, std::uint64_t max_reps, double min_seconds,
+                 int samples) {
+  using clock = std::chrono::steady_clock;
+  auto seconds = [&] {
+    const auto t0 = clock::now();
+    run(reps);
+    return std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  while (seconds() <= min_seconds && reps <= max_reps) reps *= 2;
+  double best = 0;
+  for (int sample = 0; sample < samples; ++sample)
+    best = std::max(best, static_cast<double>(reps) / seconds());
+  return best;
+}
+
 double measure_triad(std::size_t n, int threads) {
   ThreadScope scope(threads);
   std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
   const auto m = static_cast<hf::index_t>(n);
   triad(a.data(), b.data(), c.data(), 3.0, m);  // first touch and warm-up
   // Enough repetitions for ~50 ms per sample; best of 5 samples.
-  using clock = std::chrono::steady_clock;
-  int reps = 1;
-  for (;;) {
-    auto t0 = clock::now();
-    for (int r = 0; r < reps; ++r) triad(a.data(), b.data(), c.data(), 3.0, m);
-    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
-    if (dt > 0.05 || reps > (1 << 20)) break;
-    reps *= 2;
-  }
-  double best = 0;
-  for (int sample = 0; sample < 5; ++sample) {
-    auto t0 = clock::now();
-    for (int r = 0; r < reps; ++r) triad(a.data(), b.data(), c.data(), 3.0, m);
-    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
-    best = std::max(best, 24.0 * static_cast<double>(n) * reps / dt);
-  }
+  const double passes_per_s = best_rate(
+      [&](std::uint64_t reps) {
+        for (std::uint64_t r = 0; r < reps; ++r) triad(a.data(), b.data(), c.data(), 3.0, m);
+      },
+      1, 1 << 20, 0.05, 5);
   benchmark::DoNotOptimize(a.data());
-  return best;
+  return 24.0 * static_cast<double>(n) * passes_per_s;
 }
 
 // Adds of 1 in a dependent chain, `n` of them; returns the sum so nothing is dropped.
@@ -62,23 +70,9 @@ std::uint64_t add_chain(std::uint64_t n) {
 
 double core_clock_hz() {
 #if defined(__x86_64__) || defined(__aarch64__)
-  using clock = std::chrono::steady_clock;
-  std::uint64_t n = 1 << 16;
-  for (;;) {  // a chain long enough for ~10 ms
-    const auto t0 = clock::now();
-    benchmark::DoNotOptimize(add_chain(n));
-    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
-    if (dt > 0.01 || n > (std::uint64_t{1} << 40)) break;
-    n *= 2;
-  }
-  double best = 0;
-  for (int sample = 0; sample < 3; ++sample) {
-    const auto t0 = clock::now();
-    benchmark::DoNotOptimize(add_chain(n));
-    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
-    best = std::max(best, static_cast<double>(n) / dt);
-  }
-  return best;
+  // A chain long enough for ~10 ms; best of three samples.
+  return best_rate([](std::uint64_t n) { benchmark::DoNotOptimize(add_chain(n)); },
+                   std::uint64_t{1} << 16, std::uint64_t{1} << 40, 0.01, 3);
 #else
   return 0;
 #endif

@@ -111,10 +111,6 @@ def table(results, baseline):
         ghz_txt = f"{ghz:5.2f}" if ghz is not None else ""
         print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}"
               f" {ghz_txt:>5s}")
-    clocks = clock_readings(results)
-    if clocks:
-        print(f"\ncore clock over the run: {clocks[0]:.2f}-{clocks[-1]:.2f} GHz, "
-              f"median {clocks[len(clocks) // 2]:.2f} ({len(clocks)} benchmarks)")
 
 
 def find(results, pattern):
@@ -184,12 +180,11 @@ def targets(results):
                 fam[key] = (s, n)
         worst = min(fam.values())
         # For reading it: how much the memory itself gained, the probe at that footprint.
-        two = results[worst[1]]["counters"].get("roofline_GBs", 0)
-        one = results[worst[1].replace("threads:2", "threads:1")]["counters"].get(
-            "roofline_GBs", 0)
+        c2 = results[worst[1]]["counters"]
+        c1 = results[worst[1].replace("threads:2", "threads:1")]["counters"]
+        two, one = c2.get("roofline_GBs", 0), c1.get("roofline_GBs", 0)
         probe = f", the probe there {two / one:.2f}x" if one > 0 and two > 0 else ""
-        c1 = results[worst[1].replace("threads:2", "threads:1")]["counters"].get("core_GHz")
-        c2 = results[worst[1]]["counters"].get("core_GHz")
+        c1, c2 = c1.get("core_GHz"), c2.get("core_GHz")
         if c1 and c2:
             probe += f", core {c1:.2f} / {c2:.2f} GHz"
         out.append(("2 threads vs 1 on the large kernels: >= 1.7x",
@@ -254,7 +249,8 @@ def main():
     if clocks:  # the targets are defined on a quiet machine: say whether this run was one
         quiet = clocks[-1] <= 1.15 * clocks[0]
         print(f"  {'quiet' if quiet else 'NOT QUIET'}: the clock probe read "
-              f"{clocks[0]:.2f}-{clocks[-1]:.2f} GHz over the run (quiet: within 15 %)")
+              f"{clocks[0]:.2f}-{clocks[-1]:.2f} GHz over the run, median "
+              f"{clocks[len(clocks) // 2]:.2f}, {len(clocks)} benchmarks (quiet: within 15 %)")
     failed = False
     for title, measured, ok in targets(results):
         mark = "  -  " if ok is None else ("PASS " if ok else "FAIL ")
