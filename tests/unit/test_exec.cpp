@@ -1,8 +1,9 @@
 // The execution layer: the Threads space really runs on several threads, the counting
-// iterator is random-access, and parallel_reduce gives the same bits on every space and
-// thread count.
+// iterator is random-access, and parallel_reduce and parallel_reduce_rows give the same bits
+// on every space and thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -97,6 +98,33 @@ TEST(ParallelForRows, VisitsEveryRowOnceInGroups) {
     ASSERT_EQ(count[j], 1);
     ASSERT_EQ(size[j], j < 48 ? 8 : 5) << j;
   }
+}
+
+// parallel_reduce_rows joins the groups' results in group order: a sum of values whose
+// order matters gives the serial loop's bits on one and two threads.
+TEST(ParallelReduceRows, JoinsGroupsInOrder) {
+  const Extent2 e{5, 203};
+  std::vector<double> v(e.ny);
+  for (index_t j = 0; j < e.ny; ++j) v[j] = std::ldexp(1.0 + 0.37 * j, (j * 17) % 61 - 30);
+  const double* d = v.data();
+  auto group_sum = [=](index_t j0, index_t j1) {
+    double t = 0;
+    for (index_t j = j0; j < j1; ++j) t += d[j];
+    return t;
+  };
+  double serial = 0.5;
+  for (index_t j0 = 0; j0 < e.ny; j0 += 16) serial += group_sum(j0, std::min<index_t>(j0 + 16, e.ny));
+  Threads s;
+  s.min_parallel = 0;
+  for (int threads : {1, 2}) {
+    ThreadCountGuard g(threads);
+    const double r = parallel_reduce_rows(s, e, 16, group_sum, 0.5);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r), std::bit_cast<std::uint64_t>(serial)) << threads;
+  }
+  EXPECT_EQ(parallel_reduce_rows(Serial{}, Extent2{5, 0}, 16, group_sum, 0.5), 0.5);
+  EXPECT_EQ(parallel_reduce_rows(Serial{}, e, 16, [=](index_t j0, index_t) { return j0; }, 0,
+                                 MaxJoin{}),
+            192);
 }
 
 template <class Space>

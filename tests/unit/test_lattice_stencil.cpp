@@ -2,8 +2,8 @@
 // lattice is recognised (and anything else is not), and the stencil pass gives the same bits
 // as the two-pass CSR form (bond_forces + gather_bond_forces_max_dot) on random broken bonds,
 // walls, body force, fext and fixed particles, odd and even nx and ny, both row shifts, on
-// Serial and on Threads with 1 and 2 threads, in double and in float; Mechanics' cg
-// relaxation takes it, same bits.
+// Serial and on Threads with 1 and 2 threads, in double and in float, with walls reaching into
+// the bulk and few broken bonds; Mechanics' cg relaxation takes it, same bits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,9 +29,9 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 std::uint32_t bits(float v) { return std::bit_cast<std::uint32_t>(v); }
 
 // build_lattice(nx, ny) perturbed: random positions, rest lengths, stiffnesses, broken bonds
-// (1 in 7, some of them compressed so they repel), external forces, a few fixed particles,
-// and one bulk pair made coincident (length 0: scale 0).
-Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed) {
+// (1 in broken_one_in, some of them compressed so they repel), external forces, a few fixed
+// particles, and one bulk pair made coincident (length 0: scale 0).
+Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed, unsigned broken_one_in = 7) {
   LatticeSpec s;
   s.nx = nx;
   s.ny = ny;
@@ -49,7 +49,7 @@ Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed) {
   for (index_t e = 0; e < L.bonds.size(); ++e) {
     L.bonds.k[e] = 1 + 0.5 * u();
     L.bonds.rest[e] = 1 + 0.1 * u();
-    if (g() % 7 == 0) L.bonds.broken[e] = 1;
+    if (g() % broken_one_in == 0) L.bonds.broken[e] = 1;
   }
   const index_t q = (ny / 2) * nx + nx / 2;
   p.x[q + 1] = p.x[q];
@@ -57,15 +57,16 @@ Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed) {
   return L;
 }
 
-// Walls cutting into the first and last columns and rows.
+// Walls cutting into the first and last columns and rows (depth 0.3 lattice spacings), or
+// deeper.
 template <class T = real>
-WallsT<T> walls_for(const Lattice& L) {
+WallsT<T> walls_for(const Lattice& L, real depth = 0.3) {
   const Extent e = lattice_extent(L.particles);
   WallsT<T> w;
-  w.left = T(e.xmin + 0.3);
-  w.right = T(e.xmax - 0.3);
-  w.bottom = T(e.ymin + 0.3);
-  w.top = T(e.ymax - 0.3);
+  w.left = T(e.xmin + depth);
+  w.right = T(e.xmax - depth);
+  w.bottom = T(e.ymin + depth);
+  w.top = T(e.ymax - depth);
   w.k = T(3.0);
   w.active = wall_left | wall_right | wall_bottom | wall_top;
   return w;
@@ -118,10 +119,10 @@ Forces<T> forces(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc
   return f;
 }
 
-void check_stencil_matches_csr(Lattice& L, std::uint64_t seed) {
+void check_stencil_matches_csr(Lattice& L, std::uint64_t seed, real wall_depth = 0.3) {
   const IncidenceView inc = L.bonds.incidence();
   ASSERT_GT(inc.lattice.nx, 0);
-  const Walls w = walls_for(L);
+  const Walls w = walls_for(L, wall_depth);
   const BodyForce g{1e-5, -2e-4};
   std::vector<real> dx(L.particles.size()), dy(L.particles.size());
   random_direction(seed, dx, dy);
@@ -206,6 +207,18 @@ TEST(LatticeStencil, SameBitsAsTheTwoPassCsrForm) {
     SCOPED_TRACE(testing::Message() << "nx " << nxy[0] << ", ny " << nxy[1]);
     Lattice L = random_lattice(nxy[0], nxy[1], seed++);
     check_stencil_matches_csr(L, seed++);
+  }
+}
+
+// The vector rows (stencil_row_simd4.hpp: double, where the target has AVX) skip the selects
+// of broken bonds and of each wall for four particles none of which has one: here walls three
+// spacings deep into the bulk and bonds broken 1 in 300, so that blocks of four with and
+// without each occur, and row lengths giving every remainder of the blocks.
+TEST(LatticeStencil, SameBitsWithWallsInTheBulkAndFewBrokenBonds) {
+  for (index_t nx : {40, 41, 42, 43, 300}) {
+    SCOPED_TRACE(testing::Message() << "nx " << nx);
+    Lattice L = random_lattice(nx, 37, 500 + nx, 300);
+    check_stencil_matches_csr(L, 600 + nx, 2.9);
   }
 }
 

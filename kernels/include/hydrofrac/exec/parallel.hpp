@@ -1,4 +1,5 @@
-// parallel_for (1D and 2D) and a deterministic parallel_reduce over execution spaces.
+// parallel_for (1D and 2D) and deterministic reductions (over items, over row groups) over
+// execution spaces.
 // This is the only place that lowers a loop per space. Functors are captured by value and
 // must be trivially copyable (checked at compile time).
 #pragma once
@@ -110,6 +111,24 @@ T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
   parallel_for(s, nblocks, [=](index_t b) { out[b] = block_value(b); });
   T acc = init;
   for (index_t b = 0; b < nblocks; ++b) acc = join(acc, out[b]);
+  return acc;
+}
+
+// parallel_for_rows with a result per group: returns init joined, in group order, with
+// f(j0, j1) of each group of `rows` consecutive rows of e. The groups depend only on e.ny and
+// rows, so the bits are the same on every space and thread count.
+template <class Space, class T, class F, class Join = std::plus<>>
+T parallel_reduce_rows(Space s, Extent2 e, index_t rows, F f, T init, Join join = {}) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  static_assert(is_kernel_safe_v<Join>, "join functors must be trivially copyable");
+  static_assert(std::is_trivially_copyable_v<T>, "reduction values must be trivially copyable");
+  const index_t groups = (e.ny + rows - 1) / rows;
+  if (groups <= 0) return init;
+  std::vector<T> partial(static_cast<std::size_t>(groups));
+  T* out = partial.data();
+  parallel_for_rows(s, e, rows, [=](index_t j0, index_t j1) { out[j0 / rows] = f(j0, j1); });
+  T acc = init;
+  for (index_t gi = 0; gi < groups; ++gi) acc = join(acc, out[gi]);
   return acc;
 }
 

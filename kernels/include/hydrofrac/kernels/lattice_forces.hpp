@@ -193,12 +193,19 @@ struct MaxDotJoin {
   }
 };
 
+// max(|fx|, |fy|) of particle q's stored force; 0 if it is fixed.
+template <class T>
+inline T free_force_max(ParticleViewT<T> p, index_t q) {
+  if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
+  const T ax = std::fabs(p.fx[q]), ay = std::fabs(p.fy[q]);
+  return ax < ay ? ay : ax;
+}
+
 // max(|fx|, |fy|) and F . d (0 without d) of particle q's stored force; {0, 0} if it is fixed.
 template <class T>
 inline MaxDot<T> free_max_dot(ParticleViewT<T> p, const T* dx, const T* dy, index_t q) {
   if (p.flags && (p.flags[q] & particle_fixed)) return MaxDot<T>{};
-  const T ax = std::fabs(p.fx[q]), ay = std::fabs(p.fy[q]);
-  return MaxDot<T>{ax < ay ? ay : ax, dx ? p.fx[q] * dx[q] + p.fy[q] * dy[q] : T(0)};
+  return MaxDot<T>{free_force_max(p, q), dx ? p.fx[q] * dx[q] + p.fy[q] * dy[q] : T(0)};
 }
 
 // gather_bond_forces fused with max_free_force and F . d on the new forces (d may be null:
@@ -233,13 +240,7 @@ void bond_strength_ratio(Space s, ParticleViewT<T> p, BondViewT<T> b, T* ratio) 
 template <class Space, class T>
 T max_free_force(Space s, ParticleViewT<T> p) {
   return parallel_reduce(
-      s, p.n,
-      [=](index_t q) {
-        if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
-        const T ax = std::fabs(p.fx[q]), ay = std::fabs(p.fy[q]);
-        return ax < ay ? ay : ax;
-      },
-      T(0), MaxJoin{});
+      s, p.n, [=](index_t q) { return free_force_max(p, q); }, T(0), MaxJoin{});
 }
 
 // Elastic energy of springs and contacts (broken pairs only in compression) [J/m]:

@@ -4,13 +4,17 @@
 // per-bond formula (spring_scale) and summation order (increasing bond index) as
 // bond_forces + gather_bond_forces_max_dot: the same bits. Edge columns and the bottom and top
 // rows take the CSR gather. No bond-sized scratch: each bond's scale is computed once into a
-// tile on the stack (the up bonds of the row below a group of rows twice).
+// tile on the stack (the up bonds of the row below a group of rows twice). In double, where
+// the target has AVX, the bulk rows run in explicit vectors (stencil_row_simd4.hpp), the same
+// bits again; elsewhere, and for the ends of a row, the two loops below that GCC vectorises.
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/stencil_row_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
@@ -134,49 +138,110 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
   for (index_t t0 = 2; t0 < st.nx - 2; t0 += stencil_tile) {
     const index_t t1 = std::min(st.nx - 2, t0 + stencil_tile);
     const index_t c0 = t0 - 1, m = t1 - t0 + 2;  // particles c0 .. t1 of each row
-    stencil_own_scales(p, b, st, j0 - 1, c0, m, bf, se[0], sa[0], sb[0]);
-    for (index_t j = j0; j < j1; ++j) {
-      const int cur = (j - j0 + 1) & 1, below = cur ^ 1;
-      stencil_own_scales(p, b, st, j, c0, m, bf, se[cur], sa[cur], sb[cur]);
-      stencil_gather(p, st, w, g, j, t0, t1, sa[below], sb[below], se[cur], sa[cur], sb[cur]);
-    }
+    // Row r's own scales of particles c0 .. t1 into tile `cur`; with `forces`, also the
+    // forces on its particles t0 .. t1 - 1 (the row below's scales in the other tile).
+    auto row = [&](index_t r, int cur, bool forces) {
+      const int below = cur ^ 1;
+      index_t done = 0;  // particles c0 .. c0 + done - 1 have their scales (and forces)
+#if HF_SIMD4
+      if constexpr (std::is_same_v<T, double>) {
+        // particle c0's scales, then particles c0 + 1 .. c0 + 4 nb in vector blocks
+        const index_t nb = (m - 2) / 4;
+        if (nb > 0) {
+          const index_t s = row_shift(st, r), e1 = row_first_bond(st, r) + 2 + s + 3 * c0;
+          stencil_own_scales(p, b, st, r, c0, 1, bf, se[cur], sa[cur], sb[cur]);
+          auto blocks = [&](auto with_forces) {
+            simd4::stencil_row_blocks<with_forces()>(p, b, st.nx, s, r * st.nx + c0, e1, nb, w,
+                                                     g, sa[below], sb[below], se[cur], sa[cur],
+                                                     sb[cur]);
+          };
+          if (forces)
+            blocks(std::true_type{});
+          else
+            blocks(std::false_type{});
+          done = 4 * nb + 1;
+        }
+      }
+#endif
+      if (done < m)
+        stencil_own_scales(p, b, st, r, c0 + done, m - done, bf, se[cur] + done, sa[cur] + done,
+                           sb[cur] + done);
+      if (!forces) return;
+      const index_t off = done > 0 ? done - 1 : 0;  // the first column still to gather: t0 + off
+      stencil_gather(p, st, w, g, r, t0 + off, t1, sa[below] + off, sb[below] + off,
+                     se[cur] + off, sa[cur] + off, sb[cur] + off);
+    };
+    row(j0 - 1, 0, false);
+    for (index_t j = j0; j < j1; ++j) row(j, (j - j0 + 1) & 1, true);
   }
 }
 
-// Net force into p.fx, p.fy on the lattice inc.lattice (nx > 0): the stencil in the bulk, the
-// CSR gather (each bond's scale computed on the spot) on the bottom and top rows and the two
-// columns at either end of the others. The same bits as bond_forces + gather_bond_forces.
+// Largest Cartesian component of the stored force over the free particles q0 .. q1 - 1 (0 if
+// none): max_free_force's value on a part of the range.
+template <class T>
+inline T free_max_range(ParticleViewT<T> p, index_t q0, index_t q1) {
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>) return simd4::free_max_range(p, q0, q1);
+#endif
+  T acc = 0;
+  for (index_t q = q0; q < q1; ++q) acc = MaxJoin{}(acc, free_force_max(p, q));
+  return acc;
+}
+
+// Net force into p.fx, p.fy on rows j0 .. j1 - 1 of the lattice inc.lattice (nx > 0): the
+// stencil in the bulk, the CSR gather (each bond's scale computed on the spot) on the bottom
+// and top rows and the two columns at either end of the others. The same bits as
+// bond_forces + gather_bond_forces.
+template <class T>
+inline void stencil_rows_forces(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                                const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
+  const LatticeStencil st = inc.lattice;
+  auto csr = [&](index_t a, index_t z) {
+    for (index_t q = a; q < z; ++q)
+      gather_particle_force_with(
+          p, b, inc, [=](index_t e) { return bond_scale(p, b, e); }, w, g, q);
+  };
+  const bool bulk_columns = st.nx > 4;
+  for (index_t j = j0; j < j1; ++j) {
+    const index_t row = j * st.nx;
+    if (j == 0 || j == st.ny - 1 || !bulk_columns) {
+      csr(row, row + st.nx);
+    } else {
+      csr(row, row + 2);
+      csr(row + st.nx - 2, row + st.nx);
+    }
+  }
+  const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);
+  if (bulk_columns && b0 < b1) stencil_bulk_forces(p, b, st, w, g, b0, b1);
+}
+
+// stencil_rows_forces on the whole lattice, groups of stencil_rows rows in parallel.
 template <class Space, class T>
 void stencil_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                     WallsT<T> w, BodyForceT<T> g) {
-  const LatticeStencil st = inc.lattice;
-  parallel_for_rows(s, Extent2{st.nx, st.ny}, stencil_rows, [=](index_t j0, index_t j1) {
-    auto csr = [&](index_t a, index_t z) {
-      for (index_t q = a; q < z; ++q)
-        gather_particle_force_with(
-            p, b, inc, [=](index_t e) { return bond_scale(p, b, e); }, w, g, q);
-    };
-    const bool bulk_columns = st.nx > 4;
-    for (index_t j = j0; j < j1; ++j) {
-      const index_t row = j * st.nx;
-      if (j == 0 || j == st.ny - 1 || !bulk_columns) {
-        csr(row, row + st.nx);
-      } else {
-        csr(row, row + 2);
-        csr(row + st.nx - 2, row + st.nx);
-      }
-    }
-    const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);
-    if (bulk_columns && b0 < b1) stencil_bulk_forces(p, b, st, w, g, b0, b1);
-  });
+  parallel_for_rows(s, Extent2{inc.lattice.nx, inc.lattice.ny}, stencil_rows,
+                    [=](index_t j0, index_t j1) { stencil_rows_forces(p, b, inc, w, g, j0, j1); });
 }
 
 // gather_bond_forces_max_dot's result (p.fx, p.fy <- net force; returns max |F| over free
-// particles and F . d, d may be null) on the lattice inc.lattice (inc.lattice.nx > 0): the
-// stencil force pass, then the same reduction. Needs no scratch.
+// particles and F . d, d may be null) on the lattice inc.lattice (inc.lattice.nx > 0). Without
+// d the maximum is taken group by group in the force pass, while the group's forces are in
+// cache (the same value: a maximum does not depend on the order); with d, F . d is summed
+// after the pass in parallel_reduce's fixed blocks, for its bits.
 template <class Space, class T>
 MaxDot<T> stencil_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                  WallsT<T> w, BodyForceT<T> g, const T* dx, const T* dy) {
+  const LatticeStencil st = inc.lattice;
+  if (!dx) {
+    const T max = parallel_reduce_rows(
+        s, Extent2{st.nx, st.ny}, stencil_rows,
+        [=](index_t j0, index_t j1) {
+          stencil_rows_forces(p, b, inc, w, g, j0, j1);
+          return free_max_range(p, j0 * st.nx, j1 * st.nx);
+        },
+        T(0), MaxJoin{});
+    return MaxDot<T>{max, T(0)};
+  }
   stencil_forces(s, p, b, inc, w, g);
   return parallel_reduce(
       s, p.n, [=](index_t q) { return free_max_dot(p, dx, dy, q); }, MaxDot<T>{}, MaxDotJoin{});

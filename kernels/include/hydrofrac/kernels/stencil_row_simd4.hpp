@@ -1,0 +1,190 @@
+// The bulk rows of the stencil force (lattice_stencil.hpp) in explicit four-lane double
+// vectors (simd4.hpp), four particles per step: one loop computes a block's own bond scales
+// and the previous block's net force, where GCC's vectorised form runs the scales and the
+// gather as two loops. The square roots and divisions of one block thus overlap the gather of
+// the other (the whole stencil force: 1.1-1.8x faster, 21 December, docs/performance-log.md). Per lane the same
+// operations in the same order as spring_scale and stencil_gather: the same bits. Broken bonds
+// and wall contacts are tested four particles at a time, and their selects skipped where none
+// is in reach. And the largest free force of a range, for the pass's fused max |F|.
+#pragma once
+#include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/simd4.hpp"
+#include "hydrofrac/kernels/views.hpp"
+
+#if HF_SIMD4
+#include <immintrin.h>
+
+#include <cstdint>
+#include <cstring>
+
+namespace hf::simd4 {
+
+using m4 = long long __attribute__((vector_size(32)));  // a lane mask: all ones or zero
+
+inline d4 splat(double v) { return d4{v, v, v, v}; }
+inline bool any(m4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
+inline d4 sqrt(d4 v) { return reinterpret_cast<d4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
+
+// Lanes 0, 3, 6, 9 (o = 0), 1, 4, 7, 10 (o = 1) or 2, 5, 8, 11 (o = 2) of twelve
+// consecutive values: one direction of four particles' interleaved bonds.
+template <int o>
+inline d4 every_third(const double* v) {
+  const d4 a = load(v), b = load(v + 4), c = load(v + 8);
+  if constexpr (o == 0) {
+    return __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 7), c, 0, 1, 2, 5);
+  } else if constexpr (o == 1) {
+    return __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 7), c, 0, 1, 2, 6);
+  } else {
+    return __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 5, 5), c, 0, 1, 4, 7);
+  }
+}
+
+// The scale, as spring_scale, of four bonds with other-end offsets (dx, dy); `broken`: the
+// bonds' flags as lane masks, or null where none of them is broken.
+inline d4 spring_scale4(d4 dx, d4 dy, d4 rest, d4 k, const m4* broken) {
+  const d4 len = simd4::sqrt(dx * dx + dy * dy);
+  const d4 stretch = len - rest;
+  d4 f = k * stretch;
+  if (broken) f = (*broken & ~(stretch < d4{})) ? d4{} : f;
+  return len > d4{} ? f / len : d4{};
+}
+
+// Bulk row j's particles c0 + 1 .. c0 + 4 nb (q0 = j nx + c0: particle c of the tile is
+// q0 + c), four per step: their own bond scales into se, sa, sb [1, 4 nb] (row order from
+// bond e1 of particle 1 on: E, up (i - 1 + s), up (i + s)) and, with `forces`, their net force
+// (springs, walls, body force, external force) from those, se[0] and the row below's scales
+// da, db (indexed like stencil_gather's). Software-pipelined: each step computes one block's
+// scales and the previous block's forces, which depend on each other only across steps.
+template <bool forces>
+inline void stencil_row_blocks(ParticleViewT<double> p, BondViewT<double> b, index_t nx,
+                               index_t s, index_t q0, index_t e1, index_t nb,
+                               const WallsT<double>& w, BodyForceT<double> g, const double* da,
+                               const double* db, double* se, double* sa, double* sb) {
+  const double* const x0 = p.x + q0;
+  const double* const y0 = p.y + q0;
+  const double* const xu = x0 + nx - 1 + s;  // up neighbours: xu[c], xu[c + 1]
+  const double* const yu = y0 + nx - 1 + s;
+  const double* const xd = x0 - nx - 1 + s;  // down neighbours: xd[c], xd[c + 1]
+  const double* const yd = y0 - nx - 1 + s;
+  const double* const rest = b.rest + e1 - 3;  // particle c's bonds from index 3 c
+  const double* const kk = b.k + e1 - 3;
+  const std::uint8_t* const broken = b.broken + e1 - 3;
+  double* const fxo = p.fx + q0;
+  double* const fyo = p.fy + q0;
+  const double* const rad = p.radius + q0;
+  const double* const ex = p.fext_x ? p.fext_x + q0 : nullptr;
+  const double* const ey = p.fext_y ? p.fext_y + q0 : nullptr;
+  const double* const db_c = db - 1 + s;  // the row below's scales of particle c's down bonds
+  const double* const da_c = da + s;
+  const WallsT<double> wl = w;
+  const d4 gx = splat(g.fx), gy = splat(g.fy);
+
+  // The scales of particles c .. c + 3 into the tile; returns the E ones.
+  auto scales = [=](std::ptrdiff_t c) __attribute__((always_inline)) {
+    const std::ptrdiff_t e = 3 * c;
+    std::uint64_t f8;
+    std::uint32_t f4;
+    std::memcpy(&f8, broken + e, 8);
+    std::memcpy(&f4, broken + e + 8, 4);
+    m4 br[3];
+    const bool any_broken = (f8 | f4) != 0;
+    if (any_broken) {
+      for (int d = 0; d < 3; ++d)
+        for (int l = 0; l < 4; ++l) br[d][l] = broken[e + 3 * l + d] ? -1 : 0;
+    }
+    const d4 xq = load(x0 + c), yq = load(y0 + c);
+    const d4 ce = spring_scale4(load(x0 + c + 1) - xq, load(y0 + c + 1) - yq,
+                                every_third<0>(rest + e), every_third<0>(kk + e),
+                                any_broken ? &br[0] : nullptr);
+    const d4 ca = spring_scale4(load(xu + c) - xq, load(yu + c) - yq, every_third<1>(rest + e),
+                                every_third<1>(kk + e), any_broken ? &br[1] : nullptr);
+    const d4 cb = spring_scale4(load(xu + c + 1) - xq, load(yu + c + 1) - yq,
+                                every_third<2>(rest + e), every_third<2>(kk + e),
+                                any_broken ? &br[2] : nullptr);
+    store(se + c, ce);
+    store(sa + c, ca);
+    store(sb + c, cb);
+    return ce;
+  };
+  // The net force on particles c .. c + 3 (their scales in the tile; cw, ce: the W and E
+  // ones). The bonds in increasing index: the two down neighbours, W, E and the two up ones.
+  auto gather = [=](std::ptrdiff_t c, d4 cw, d4 ce) __attribute__((always_inline)) {
+    const d4 xq = load(x0 + c), yq = load(y0 + c);
+    const d4 ca = load(sa + c), cb = load(sb + c), d0 = load(db_c + c), d1 = load(da_c + c);
+    d4 fx{}, fy{};
+    fx += d0 * (load(xd + c) - xq);
+    fy += d0 * (load(yd + c) - yq);
+    fx += d1 * (load(xd + c + 1) - xq);
+    fy += d1 * (load(yd + c + 1) - yq);
+    fx += cw * (load(x0 + c - 1) - xq);
+    fy += cw * (load(y0 + c - 1) - yq);
+    fx += ce * (load(x0 + c + 1) - xq);
+    fy += ce * (load(y0 + c + 1) - yq);
+    fx += ca * (load(xu + c) - xq);
+    fy += ca * (load(yu + c) - yq);
+    fx += cb * (load(xu + c + 1) - xq);
+    fy += cb * (load(yu + c + 1) - yq);
+    if (wl.active) {
+      const d4 r = load(rad + c), wk = splat(wl.k);
+      auto wall = [&](unsigned bit, d4 depth, d4& f, bool push) __attribute__((always_inline)) {
+        if (!(wl.active & bit)) return;
+        const m4 touch = depth > d4{};
+        if (any(touch)) f = touch ? (push ? f + wk * depth : f - wk * depth) : f;
+      };
+      wall(wall_left, splat(wl.left) - (xq - r), fx, true);
+      wall(wall_right, (xq + r) - splat(wl.right), fx, false);
+      wall(wall_bottom, splat(wl.bottom) - (yq - r), fy, true);
+      wall(wall_top, (yq + r) - splat(wl.top), fy, false);
+    }
+    fx += gx;
+    fy += gy;
+    if (ex) fx += load(ex + c);
+    if (ey) fy += load(ey + c);
+    store(fxo + c, fx);
+    store(fyo + c, fy);
+  };
+
+  d4 pse = d4{0, 0, 0, se[0]};  // lane 3: the W scale of the next gathered block's first
+  d4 ce = scales(1);
+  const std::ptrdiff_t end = 4 * std::ptrdiff_t(nb) + 1;
+  for (std::ptrdiff_t c = 5; c < end; c += 4) {
+    const d4 cn = scales(c);
+    if constexpr (forces) gather(c - 4, __builtin_shufflevector(pse, ce, 3, 4, 5, 6), ce);
+    pse = ce;
+    ce = cn;
+  }
+  if constexpr (forces) gather(end - 4, __builtin_shufflevector(pse, ce, 3, 4, 5, 6), ce);
+}
+
+// free_max_range (lattice_stencil.hpp) in four lanes: the largest |fx| or |fy| of the free
+// particles q0 .. q1 - 1, 0 if none.
+inline double free_max_range(ParticleViewT<double> p, index_t q0, index_t q1) {
+  const m4 abs_bits = {0x7fffffffffffffff, 0x7fffffffffffffff, 0x7fffffffffffffff,
+                       0x7fffffffffffffff};
+  auto fabs4 = [&](d4 v) { return reinterpret_cast<d4>(reinterpret_cast<m4>(v) & abs_bits); };
+  d4 acc{};
+  index_t q = q0;
+  for (; q + 4 <= q1; q += 4) {
+    const d4 ax = fabs4(load(p.fx + q)), ay = fabs4(load(p.fy + q));
+    d4 v = ax < ay ? ay : ax;
+    if (p.flags) {
+      std::uint32_t f;
+      std::memcpy(&f, p.flags + q, 4);
+      if (f != 0) {
+        const m4 fixed = {p.flags[q] & particle_fixed ? -1 : 0,
+                          p.flags[q + 1] & particle_fixed ? -1 : 0,
+                          p.flags[q + 2] & particle_fixed ? -1 : 0,
+                          p.flags[q + 3] & particle_fixed ? -1 : 0};
+        v = fixed ? d4{} : v;
+      }
+    }
+    acc = acc < v ? v : acc;
+  }
+  double r = 0;
+  for (int l = 0; l < 4; ++l) r = MaxJoin{}(r, acc[l]);
+  for (; q < q1; ++q) r = MaxJoin{}(r, free_force_max(p, q));
+  return r;
+}
+
+}  // namespace hf::simd4
+#endif
