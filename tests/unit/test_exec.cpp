@@ -113,7 +113,8 @@ TEST(ParallelReduceRows, JoinsGroupsInOrder) {
     return t;
   };
   double serial = 0.5;
-  for (index_t j0 = 0; j0 < e.ny; j0 += 16) serial += group_sum(j0, std::min<index_t>(j0 + 16, e.ny));
+  for (index_t j0 = 0; j0 < e.ny; j0 += 16)
+    serial += group_sum(j0, std::min<index_t>(j0 + 16, e.ny));
   Threads s;
   s.min_parallel = 0;
   for (int threads : {1, 2}) {

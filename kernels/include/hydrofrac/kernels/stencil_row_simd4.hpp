@@ -2,10 +2,11 @@
 // vectors (simd4.hpp), four particles per step: one loop computes a block's own bond scales
 // and the previous block's net force, where GCC's vectorised form runs the scales and the
 // gather as two loops. The square roots and divisions of one block thus overlap the gather of
-// the other (the whole stencil force: 1.1-1.8x faster, 21 December, docs/performance-log.md). Per lane the same
-// operations in the same order as spring_scale and stencil_gather: the same bits. Broken bonds
-// and wall contacts are tested four particles at a time, and their selects skipped where none
-// is in reach. And the largest free force of a range, for the pass's fused max |F|.
+// the other (the whole stencil force: 1.1-1.8x faster, 21 December, docs/performance-log.md).
+// Per lane the same operations in the same order as spring_scale and stencil_gather: the same
+// bits. Broken bonds and wall contacts are tested four particles at a time, and their selects
+// skipped where none is in reach. And the largest free force of a range, for the pass's fused
+// max |F|.
 #pragma once
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/simd4.hpp"
