@@ -53,26 +53,59 @@ double measure_triad(std::size_t n, int threads) {
   return 24.0 * static_cast<double>(n) * passes_per_s;
 }
 
-// Adds of 1 in a dependent chain, `n` of them; returns the sum so nothing is dropped.
+// Adds of 1 in a dependent chain, `n` of them (a multiple of 16), 16 to a loop iteration so
+// that the loop's own counter and branch stay out of the way: a tight loop of one add ran at
+// two cycles an iteration on this machine's cores and read half the clock. Returns the sum
+// so that nothing is dropped.
 std::uint64_t add_chain(std::uint64_t n) {
   std::uint64_t x = 0;
-  for (std::uint64_t i = 0; i < n; ++i) {
+  for (std::uint64_t i = 0; i < n; i += 16) {
 #if defined(__x86_64__)
-    asm volatile("add $1, %0" : "+r"(x));
+    asm volatile(".rept 16\n add $1, %0\n .endr" : "+r"(x));
 #elif defined(__aarch64__)
-    asm volatile("add %0, %0, #1" : "+r"(x));
+    asm volatile(".rept 16\n add %0, %0, #1\n .endr" : "+r"(x));
 #endif
   }
   return x;
+}
+
+// The same number of adds in four independent chains: as many per cycle as the core's
+// integer units give this thread (four on Zen 3), fewer when another thread shares them.
+std::uint64_t add_streams(std::uint64_t n) {
+  std::uint64_t a = 0, b = 0, c = 0, d = 0;
+  for (std::uint64_t i = 0; i < n; i += 16) {
+#if defined(__x86_64__)
+    asm volatile(".rept 4\n add $1, %0\n add $1, %1\n add $1, %2\n add $1, %3\n .endr"
+                 : "+r"(a), "+r"(b), "+r"(c), "+r"(d));
+#elif defined(__aarch64__)
+    asm volatile(
+        ".rept 4\n add %0, %0, #1\n add %1, %1, #1\n add %2, %2, #1\n add %3, %3, #1\n .endr"
+        : "+r"(a), "+r"(b), "+r"(c), "+r"(d));
+#endif
+  }
+  return a + b + c + d;
+}
+
+// Adds per second of `chain` (add_chain or add_streams): ~10 ms samples, best of three.
+template <class Chain>
+double add_rate(Chain chain) {
+  return best_rate([&](std::uint64_t n) { benchmark::DoNotOptimize(chain(n)); },
+                   std::uint64_t{1} << 16, std::uint64_t{1} << 40, 0.01, 3);
 }
 
 }  // namespace
 
 double core_clock_hz() {
 #if defined(__x86_64__) || defined(__aarch64__)
-  // A chain long enough for ~10 ms; best of three samples.
-  return best_rate([](std::uint64_t n) { benchmark::DoNotOptimize(add_chain(n)); },
-                   std::uint64_t{1} << 16, std::uint64_t{1} << 40, 0.01, 3);
+  return add_rate(add_chain);
+#else
+  return 0;
+#endif
+}
+
+double core_add_streams_hz() {
+#if defined(__x86_64__) || defined(__aarch64__)
+  return add_rate(add_streams);
 #else
   return 0;
 #endif
@@ -103,7 +136,10 @@ void report_bandwidth(benchmark::State& state, double items_per_iter, double byt
 }
 
 void report_clock(benchmark::State& state) {
-  if (const double hz = core_clock_hz(); hz > 0) state.counters["core_GHz"] = hz * 1e-9;
+  const double hz = core_clock_hz();
+  if (hz <= 0) return;
+  state.counters["core_GHz"] = hz * 1e-9;
+  state.counters["core_adds_per_cycle"] = core_add_streams_hz() / hz;
 }
 
 ThreadScope::ThreadScope(int n) { hf::set_thread_count(n); }

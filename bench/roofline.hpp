@@ -16,21 +16,28 @@ namespace hfbench {
 // Measured once per (n, threads) and cached for the process.
 double triad_bandwidth(std::size_t n, int threads);
 
-// The calling core's effective clock [Hz]: a chain of dependent integer adds (one cycle each
-// on current x86-64 and AArch64 cores; the loop's own counter and branch run beside it), best
-// of three 10 ms samples. Measured afresh at every call: on a shared VM it changes within
-// minutes. 0 on targets without the inline assembly.
+// The calling core's clock [Hz]: a chain of dependent integer adds (one cycle each on current
+// x86-64 and AArch64 cores; 16 to a loop iteration, so that the loop's counter and branch do
+// not count), best of three 10 ms samples. Measured afresh at every call. 0 on targets
+// without the inline assembly.
 double core_clock_hz();
 
-// Publishes core_clock_hz() as the counter core_GHz (nothing where it is 0). Benchmarks with
-// no bandwidth to report (time to solution, whole steps and runs) call it alone.
+// Integer adds per second in four independent chains, measured like core_clock_hz. Over the
+// clock: the adds per cycle this thread gets (four on Zen 3), which drop when another thread
+// shares the core's units, as on a VM whose virtual core is one hyperthread of a host core.
+// The dependent chain does not see that sharing; a kernel held by its arithmetic does.
+double core_add_streams_hz();
+
+// Publishes core_clock_hz() as the counter core_GHz and core_add_streams_hz() over it as
+// core_adds_per_cycle (nothing where the clock is 0). Benchmarks with no bandwidth to report
+// (time to solution, whole steps and runs) call it alone.
 void report_clock(benchmark::State& state);
 
 // Publishes, per iteration of `state`, the counters
 //   bytes_per_second (via SetBytesProcessed), items_per_second (via SetItemsProcessed),
 //   roofline_GBs  - the probe's bandwidth in the same configuration,
 //   bw_fraction   - achieved bytes/s over the probe's,
-//   core_GHz      - report_clock(): core_clock_hz() just after the timed loop.
+//   core_GHz, core_adds_per_cycle - report_clock(), just after the timed loop.
 // `bytes_per_item` is the minimal traffic the kernel must move per item (documented at
 // each benchmark); the probe runs at a size of `probe_doubles` per array.
 void report_bandwidth(benchmark::State& state, double items_per_iter, double bytes_per_item,

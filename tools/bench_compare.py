@@ -13,10 +13,13 @@ and check the performance targets of the performance issue on figures from this 
 Columns: time is the wall time per iteration; 'vs base' is baseline time / this time
 (> 1: faster than the baseline); bw is the fraction of the roofline probe's bandwidth (STREAM
 triad, measured in the same process at the same thread count) for the minimal traffic each
-benchmark documents; GHz is the core's effective clock just after the benchmark (a chain of
-dependent adds, one cycle each), which on a shared VM changes within minutes and sets the
-speed of every kernel held by its arithmetic. The targets are defined on a quiet machine: the
-run counts as quiet if every clock reading lies within 15 % of the lowest. Ratios, not
+benchmark documents; GHz is the core's clock just after the benchmark (a chain of dependent
+adds, one cycle each) and add/c the independent adds per cycle the thread got then (four
+chains: up to four on Zen 3, fewer when another thread shares the core's units, which the
+dependent chain does not see; on a shared VM either can change within minutes and sets the
+speed of every kernel held by its arithmetic). The targets are defined on a quiet machine: the
+run counts as quiet if every clock reading lies within 15 % of the lowest and every adds per
+cycle reading within 15 % of the highest. Ratios, not
 absolute times, are what carry between runs on a shared, noisy machine. Exit status 1 if a
 target fails (not if a benchmark is slower than baseline).
 """
@@ -91,15 +94,14 @@ def fmt_time(ns):
     return f"{ns:8.0f} ns"
 
 
-def clock_readings(results):
-    """The clock probe's readings over the run [GHz], ascending."""
-    return sorted(r["counters"]["core_GHz"] for r in results.values()
-                  if "core_GHz" in r["counters"])
+def readings(results, counter):
+    """A probe's readings over the run (core_GHz, core_adds_per_cycle), ascending."""
+    return sorted(r["counters"][counter] for r in results.values() if counter in r["counters"])
 
 
 def table(results, baseline):
     print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}"
-          f" {'GHz':>5s}")
+          f" {'GHz':>5s} {'add/c':>5s}")
     for name in sorted(results):
         r = results[name]
         base = baseline.get(name)
@@ -107,10 +109,10 @@ def table(results, baseline):
         ratio = f"{base['real_time_ns'] / r['real_time_ns']:7.2f}x" if base else "-"
         bw = r["counters"].get("bw_fraction")
         bw_txt = f"{bw:6.2f}" if bw is not None else ""
-        ghz = r["counters"].get("core_GHz")
-        ghz_txt = f"{ghz:5.2f}" if ghz is not None else ""
+        probes = [r["counters"].get(c) for c in ("core_GHz", "core_adds_per_cycle")]
+        probe_txt = " ".join(f"{v:5.2f}" if v is not None else " " * 5 for v in probes)
         print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}"
-              f" {ghz_txt:>5s}")
+              f" {probe_txt}")
 
 
 def find(results, pattern):
@@ -245,12 +247,16 @@ def main():
             baseline = json.load(f)["benchmarks"]
     table(results, baseline)
     print("\nTargets (figures from this run):")
-    clocks = clock_readings(results)
+    clocks = readings(results, "core_GHz")
+    adds = readings(results, "core_adds_per_cycle")
     if clocks:  # the targets are defined on a quiet machine: say whether this run was one
-        quiet = clocks[-1] <= 1.15 * clocks[0]
+        quiet = clocks[-1] <= 1.15 * clocks[0] and (not adds or adds[0] >= adds[-1] / 1.15)
+        adds_txt = (f"; {adds[0]:.2f}-{adds[-1]:.2f} independent adds per cycle, median "
+                    f"{adds[len(adds) // 2]:.2f}" if adds else "")
         print(f"  {'quiet' if quiet else 'NOT QUIET'}: the clock probe read "
               f"{clocks[0]:.2f}-{clocks[-1]:.2f} GHz over the run, median "
-              f"{clocks[len(clocks) // 2]:.2f}, {len(clocks)} benchmarks (quiet: within 15 %)")
+              f"{clocks[len(clocks) // 2]:.2f}{adds_txt}; {len(clocks)} benchmarks (quiet: "
+              f"each within 15 %)")
     failed = False
     for title, measured, ok in targets(results):
         mark = "  -  " if ok is None else ("PASS " if ok else "FAIL ")
