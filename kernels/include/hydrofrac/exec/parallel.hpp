@@ -84,15 +84,28 @@ void parallel_for(Space s, Extent2 e, F f) {
 // Block size of the deterministic reduction.
 inline constexpr index_t reduce_block = 2048;
 
+namespace detail {
+// The reductions' common part: init joined, in order, with the `count` partial results that
+// fill(out) writes into out[0 .. count), after the checks on the functors and values.
+template <class F, class T, class Join, class Fill>
+T join_in_order(index_t count, T init, Join join, Fill fill) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  static_assert(is_kernel_safe_v<Join>, "join functors must be trivially copyable");
+  static_assert(std::is_trivially_copyable_v<T>, "reduction values must be trivially copyable");
+  std::vector<T> partial(static_cast<std::size_t>(count));
+  fill(partial.data());
+  T acc = init;
+  for (index_t k = 0; k < count; ++k) acc = join(acc, partial[k]);
+  return acc;
+}
+}  // namespace detail
+
 // Deterministic reduction: returns init joined, in order, with the partial results of the
 // fixed blocks [b*B, (b+1)*B), each folded left from its first element f(lo). The blocks
 // depend only on n, so the bits are the same on every space and thread count.
 template <class Space, class T, class F, class Join = std::plus<>>
 T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
-  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
-  static_assert(is_kernel_safe_v<Join>, "join functors must be trivially copyable");
-  static_assert(std::is_trivially_copyable_v<T>, "reduction values must be trivially copyable");
-  if (n <= 0) return init;
+  if (n <= 0) return detail::join_in_order<F>(0, init, join, [](T*) {});
   const index_t nblocks = (n + reduce_block - 1) / reduce_block;
   auto block_value = [=](index_t b) {
     const index_t lo = b * reduce_block;
@@ -102,16 +115,13 @@ T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
     return acc;
   };
   if (nblocks == 1) return join(init, block_value(0));
-  std::vector<T> partial(static_cast<std::size_t>(nblocks));
-  T* out = partial.data();
   // Each block is reduce_block items of work: go parallel over blocks when the whole
   // range is above the space's threshold.
   if constexpr (std::is_same_v<Space, Threads>)
     s.min_parallel = n >= s.min_parallel ? 0 : nblocks + 1;
-  parallel_for(s, nblocks, [=](index_t b) { out[b] = block_value(b); });
-  T acc = init;
-  for (index_t b = 0; b < nblocks; ++b) acc = join(acc, out[b]);
-  return acc;
+  return detail::join_in_order<F>(nblocks, init, join, [&](T* out) {
+    parallel_for(s, nblocks, [=](index_t b) { out[b] = block_value(b); });
+  });
 }
 
 // parallel_for_rows with a result per group: returns init joined, in group order, with
@@ -119,17 +129,10 @@ T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
 // rows, so the bits are the same on every space and thread count.
 template <class Space, class T, class F, class Join = std::plus<>>
 T parallel_reduce_rows(Space s, Extent2 e, index_t rows, F f, T init, Join join = {}) {
-  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
-  static_assert(is_kernel_safe_v<Join>, "join functors must be trivially copyable");
-  static_assert(std::is_trivially_copyable_v<T>, "reduction values must be trivially copyable");
-  const index_t groups = (e.ny + rows - 1) / rows;
-  if (groups <= 0) return init;
-  std::vector<T> partial(static_cast<std::size_t>(groups));
-  T* out = partial.data();
-  parallel_for_rows(s, e, rows, [=](index_t j0, index_t j1) { out[j0 / rows] = f(j0, j1); });
-  T acc = init;
-  for (index_t gi = 0; gi < groups; ++gi) acc = join(acc, out[gi]);
-  return acc;
+  const index_t groups = e.ny > 0 ? (e.ny + rows - 1) / rows : 0;
+  return detail::join_in_order<F>(groups, init, join, [&](T* out) {
+    parallel_for_rows(s, e, rows, [=](index_t j0, index_t j1) { out[j0 / rows] = f(j0, j1); });
+  });
 }
 
 // Common joins.
