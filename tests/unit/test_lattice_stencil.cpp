@@ -30,7 +30,8 @@ std::uint32_t bits(float v) { return std::bit_cast<std::uint32_t>(v); }
 
 // build_lattice(nx, ny) perturbed: random positions, rest lengths, stiffnesses, broken bonds
 // (1 in broken_one_in, some of them compressed so they repel), external forces, a few fixed
-// particles, and one bulk pair made coincident (length 0: scale 0).
+// particles, and one pair of E neighbours made coincident (length 0: scale 0), in the bulk
+// where the lattice has one.
 Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed, unsigned broken_one_in = 7) {
   LatticeSpec s;
   s.nx = nx;
@@ -51,7 +52,7 @@ Lattice random_lattice(index_t nx, index_t ny, std::uint64_t seed, unsigned brok
     L.bonds.rest[e] = 1 + 0.1 * u();
     if (g() % broken_one_in == 0) L.bonds.broken[e] = 1;
   }
-  const index_t q = (ny / 2) * nx + nx / 2;
+  const index_t q = (ny / 2) * nx + std::min(nx / 2, nx - 2);  // q + 1 in the same row
   p.x[q + 1] = p.x[q];
   p.y[q + 1] = p.y[q];
   return L;
