@@ -105,7 +105,7 @@ T join_in_order(index_t count, T init, Join join, Fill fill) {
 // depend only on n, so the bits are the same on every space and thread count.
 template <class Space, class T, class F, class Join = std::plus<>>
 T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
-  if (n <= 0) return detail::join_in_order<F>(0, init, join, [](T*) {});
+  if (n <= 0) return init;  // join_in_order's checks still apply: it is instantiated below
   const index_t nblocks = (n + reduce_block - 1) / reduce_block;
   auto block_value = [=](index_t b) {
     const index_t lo = b * reduce_block;
