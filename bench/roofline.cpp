@@ -86,30 +86,23 @@ std::uint64_t add_streams(std::uint64_t n) {
   return a + b + c + d;
 }
 
-// Adds per second of `chain` (add_chain or add_streams): ~10 ms samples, best of three.
+// Adds per second of `chain` (add_chain or add_streams): ~10 ms samples, best of three; 0 on
+// targets without the inline assembly.
 template <class Chain>
 double add_rate(Chain chain) {
+#if defined(__x86_64__) || defined(__aarch64__)
   return best_rate([&](std::uint64_t n) { benchmark::DoNotOptimize(chain(n)); },
                    std::uint64_t{1} << 16, std::uint64_t{1} << 40, 0.01, 3);
+#else
+  return 0;
+#endif
 }
 
 }  // namespace
 
-double core_clock_hz() {
-#if defined(__x86_64__) || defined(__aarch64__)
-  return add_rate(add_chain);
-#else
-  return 0;
-#endif
-}
+double core_clock_hz() { return add_rate(add_chain); }
 
-double core_add_streams_hz() {
-#if defined(__x86_64__) || defined(__aarch64__)
-  return add_rate(add_streams);
-#else
-  return 0;
-#endif
-}
+double core_add_streams_hz() { return add_rate(add_streams); }
 
 double triad_bandwidth(std::size_t n, int threads) {
   static std::mutex m;

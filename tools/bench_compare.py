@@ -19,9 +19,9 @@ chains: up to four on Zen 3, fewer when another thread shares the core's units, 
 dependent chain does not see; on a shared VM either can change within minutes and sets the
 speed of every kernel held by its arithmetic). The targets are defined on a quiet machine: the
 run counts as quiet if every clock reading lies within 15 % of the lowest and every adds per
-cycle reading within 15 % of the highest. Ratios, not
-absolute times, are what carry between runs on a shared, noisy machine. Exit status 1 if a
-target fails (not if a benchmark is slower than baseline).
+cycle reading within 15 % of the highest. Ratios, not absolute times, are what carry between
+runs on a shared, noisy machine. Exit status 1 if a target fails (not if a benchmark is
+slower than baseline).
 """
 import argparse
 import json
