@@ -62,9 +62,12 @@ inline LatticeStencil find_lattice_stencil(const index_t* bi, const index_t* bj,
   return {};
 }
 
-// Columns per tile and rows per work item of stencil_forces (its scratch: 7 tile-sized
-// arrays on the stack; each work item recomputes the up bonds of the row below it).
-inline constexpr index_t stencil_tile = 256;
+// Columns per tile and rows per work item of stencil_forces (its scratch: 9 tile-sized
+// arrays on the stack, 74 KB in double; each work item recomputes the up bonds of the row
+// below it). Every row of a tile starts its streams and its scalar ends afresh: 1024 columns
+// against 256 made the whole stencil force 1.09x faster at 1.16e6 and 1.16e7 particles (one
+// binary, interleaved, 21 December; 512: half of that, 2048: no more).
+inline constexpr index_t stencil_tile = 1024;
 inline constexpr index_t stencil_rows = 16;
 
 // Scales of row r's own bonds (r <= ny - 2) of particles c0 .. c0 + m - 1 (1 <= c0,
@@ -134,7 +137,7 @@ template <class T>
 inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st,
                                 const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
   constexpr index_t n = stencil_tile + 2;
-  T bf[3 * n], se[2][n], sa[2][n], sb[2][n];
+  T bf[3 * n], tile[2][3][n];  // per row: the scales to E, up (i - 1 + s), up (i + s)
   for (index_t t0 = 2; t0 < st.nx - 2; t0 += stencil_tile) {
     const index_t t1 = std::min(st.nx - 2, t0 + stencil_tile);
     const index_t c0 = t0 - 1, m = t1 - t0 + 2;  // particles c0 .. t1 of each row
@@ -142,6 +145,9 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
     // forces on its particles t0 .. t1 - 1 (the row below's scales in the other tile).
     auto row = [&](index_t r, int cur, bool forces) {
       const int below = cur ^ 1;
+      T* const se = tile[cur][0];
+      T* const sa = tile[cur][1];
+      T* const sb = tile[cur][2];
       index_t done = 0;  // particles c0 .. c0 + done - 1 have their scales (and forces)
 #if HF_SIMD4
       if constexpr (std::is_same_v<T, double>) {
@@ -149,11 +155,10 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
         const index_t nb = (m - 2) / 4;
         if (nb > 0) {
           const index_t s = row_shift(st, r), e1 = row_first_bond(st, r) + 2 + s + 3 * c0;
-          stencil_own_scales(p, b, st, r, c0, 1, bf, se[cur], sa[cur], sb[cur]);
+          stencil_own_scales(p, b, st, r, c0, 1, bf, se, sa, sb);
           auto blocks = [&](auto with_forces) {
-            simd4::stencil_row_blocks<with_forces()>(p, b, st.nx, s, r * st.nx + c0, e1, nb, w,
-                                                     g, sa[below], sb[below], se[cur], sa[cur],
-                                                     sb[cur]);
+            simd4::stencil_row_blocks<with_forces(), n>(p, b, st.nx, s, r * st.nx + c0, e1, nb,
+                                                        w, g, tile[below][0], tile[cur][0]);
           };
           if (forces)
             blocks(std::true_type{});
@@ -164,12 +169,12 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
       }
 #endif
       if (done < m)
-        stencil_own_scales(p, b, st, r, c0 + done, m - done, bf, se[cur] + done, sa[cur] + done,
-                           sb[cur] + done);
+        stencil_own_scales(p, b, st, r, c0 + done, m - done, bf, se + done, sa + done,
+                           sb + done);
       if (!forces) return;
       const index_t off = done > 0 ? done - 1 : 0;  // the first column still to gather: t0 + off
-      stencil_gather(p, st, w, g, r, t0 + off, t1, sa[below] + off, sb[below] + off,
-                     se[cur] + off, sa[cur] + off, sb[cur] + off);
+      stencil_gather(p, st, w, g, r, t0 + off, t1, tile[below][1] + off, tile[below][2] + off,
+                     se + off, sa + off, sb + off);
     };
     row(j0 - 1, 0, false);
     for (index_t j = j0; j < j1; ++j) row(j, (j - j0 + 1) & 1, true);

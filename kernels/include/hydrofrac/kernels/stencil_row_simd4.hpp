@@ -26,18 +26,18 @@ inline d4 splat(double v) { return d4{v, v, v, v}; }
 inline bool any(m4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
 inline d4 sqrt(d4 v) { return reinterpret_cast<d4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
 
-// Lanes 0, 3, 6, 9 (o = 0), 1, 4, 7, 10 (o = 1) or 2, 5, 8, 11 (o = 2) of twelve
-// consecutive values: one direction of four particles' interleaved bonds.
-template <int o>
-inline d4 every_third(const double* v) {
-  const d4 a = load(v), b = load(v + 4), c = load(v + 8);
-  if constexpr (o == 0) {
-    return __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 7), c, 0, 1, 2, 5);
-  } else if constexpr (o == 1) {
-    return __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 7), c, 0, 1, 2, 6);
-  } else {
-    return __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 5, 5), c, 0, 1, 4, 7);
-  }
+// Twelve consecutive values v[0 .. 11] (four particles' interleaved bonds) as their three
+// directions: o0 = v[0, 3, 6, 9], o1 = v[1, 4, 7, 10], o2 = v[2, 5, 8, 11]. Pairs loaded into
+// the halves of three vectors, (0 1 | 6 7), (2 3 | 8 9), (4 5 | 10 11), then one blend or
+// in-lane shuffle per direction: no shuffle crosses the halves (twelve instructions fewer per
+// block than de-interleaving three whole vectors; 1.04-1.08x on the whole stencil force,
+// 21 December, docs/performance-log.md).
+inline void every_third(const double* v, d4& o0, d4& o1, d4& o2) {
+  const __m256d m0 = _mm256_loadu2_m128d(v + 6, v), m1 = _mm256_loadu2_m128d(v + 8, v + 2),
+                m2 = _mm256_loadu2_m128d(v + 10, v + 4);
+  o0 = reinterpret_cast<d4>(_mm256_blend_pd(m0, m1, 0b1010));
+  o1 = reinterpret_cast<d4>(_mm256_shuffle_pd(m0, m2, 0b0101));
+  o2 = reinterpret_cast<d4>(_mm256_blend_pd(m1, m2, 0b1010));
 }
 
 // The scale, as spring_scale, of four bonds with other-end offsets (dx, dy); `broken`: the
@@ -51,16 +51,21 @@ inline d4 spring_scale4(d4 dx, d4 dy, d4 rest, d4 k, const m4* broken) {
 }
 
 // Bulk row j's particles c0 + 1 .. c0 + 4 nb (q0 = j nx + c0: particle c of the tile is
-// q0 + c), four per step: their own bond scales into se, sa, sb [1, 4 nb] (row order from
-// bond e1 of particle 1 on: E, up (i - 1 + s), up (i + s)) and, with `forces`, their net force
-// (springs, walls, body force, external force) from those, se[0] and the row below's scales
-// da, db (indexed like stencil_gather's). Software-pipelined: each step computes one block's
-// scales and the previous block's forces, which depend on each other only across steps.
-template <bool forces>
+// q0 + c), four per step: their own bond scales into the tile `own` (row order from bond e1 of
+// particle 1 on: E, up (i - 1 + s), up (i + s); se, sa, sb = own, own + n, own + 2 n, entries
+// [1, 4 nb]) and, with `forces`, their net force (springs, walls, body force, external force)
+// from those, se[0] and the row below's scales da, db = below + n, below + 2 n (indexed like
+// stencil_gather's): one base pointer per tile, the parts at fixed offsets from it.
+// Software-pipelined: each step computes one block's scales and the previous block's forces,
+// which depend on each other only across steps.
+template <bool forces, std::ptrdiff_t n>
 inline void stencil_row_blocks(ParticleViewT<double> p, BondViewT<double> b, index_t nx,
                                index_t s, index_t q0, index_t e1, index_t nb,
-                               const WallsT<double>& w, BodyForceT<double> g, const double* da,
-                               const double* db, double* se, double* sa, double* sb) {
+                               const WallsT<double>& w, BodyForceT<double> g,
+                               const double* below, double* own) {
+  double* const se = own;
+  double* const sa = own + n;
+  double* const sb = own + 2 * n;
   const double* const x0 = p.x + q0;
   const double* const y0 = p.y + q0;
   const double* const xu = x0 + nx - 1 + s;  // up neighbours: xu[c], xu[c + 1]
@@ -75,8 +80,8 @@ inline void stencil_row_blocks(ParticleViewT<double> p, BondViewT<double> b, ind
   const double* const rad = p.radius + q0;
   const double* const ex = p.fext_x ? p.fext_x + q0 : nullptr;
   const double* const ey = p.fext_y ? p.fext_y + q0 : nullptr;
-  const double* const db_c = db - 1 + s;  // the row below's scales of particle c's down bonds
-  const double* const da_c = da + s;
+  const double* const db_c = below + 2 * n - 1 + s;  // the row below's scales of particle c's
+  const double* const da_c = below + n + s;          // down bonds
   const WallsT<double> wl = w;
   const d4 gx = splat(g.fx), gy = splat(g.fy);
 
@@ -93,14 +98,15 @@ inline void stencil_row_blocks(ParticleViewT<double> p, BondViewT<double> b, ind
       for (int d = 0; d < 3; ++d)
         for (int l = 0; l < 4; ++l) br[d][l] = broken[e + 3 * l + d] ? -1 : 0;
     }
+    d4 r[3], k[3];
+    every_third(rest + e, r[0], r[1], r[2]);
+    every_third(kk + e, k[0], k[1], k[2]);
     const d4 xq = load(x0 + c), yq = load(y0 + c);
-    const d4 ce = spring_scale4(load(x0 + c + 1) - xq, load(y0 + c + 1) - yq,
-                                every_third<0>(rest + e), every_third<0>(kk + e),
+    const d4 ce = spring_scale4(load(x0 + c + 1) - xq, load(y0 + c + 1) - yq, r[0], k[0],
                                 any_broken ? &br[0] : nullptr);
-    const d4 ca = spring_scale4(load(xu + c) - xq, load(yu + c) - yq, every_third<1>(rest + e),
-                                every_third<1>(kk + e), any_broken ? &br[1] : nullptr);
-    const d4 cb = spring_scale4(load(xu + c + 1) - xq, load(yu + c + 1) - yq,
-                                every_third<2>(rest + e), every_third<2>(kk + e),
+    const d4 ca = spring_scale4(load(xu + c) - xq, load(yu + c) - yq, r[1], k[1],
+                                any_broken ? &br[1] : nullptr);
+    const d4 cb = spring_scale4(load(xu + c + 1) - xq, load(yu + c + 1) - yq, r[2], k[2],
                                 any_broken ? &br[2] : nullptr);
     store(se + c, ce);
     store(sa + c, ca);
