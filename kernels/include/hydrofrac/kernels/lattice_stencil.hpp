@@ -65,8 +65,8 @@ inline LatticeStencil find_lattice_stencil(const index_t* bi, const index_t* bj,
 // Columns per tile and rows per work item of stencil_forces (its scratch: 9 tile-sized
 // arrays on the stack, 74 KB in double; each work item recomputes the up bonds of the row
 // below it). Every row of a tile starts its streams and its scalar ends afresh: 1024 columns
-// against 256 made the whole stencil force 1.09x faster at 1.16e6 and 1.16e7 particles (one
-// binary, interleaved, 21 December; 512: half of that, 2048: no more).
+// against 256 made the whole stencil force 1.08-1.10x faster at 1.16e6 particles and 1.05x at
+// 1.16e7 (one binary, paired, 21 December; 512: about half of that, 2048: no more).
 inline constexpr index_t stencil_tile = 1024;
 inline constexpr index_t stencil_rows = 16;
 
