@@ -26,12 +26,24 @@ void parallel_for(Serial, index_t n, F f) {
   for (index_t i = 0; i < n; ++i) f(i);
 }
 
+namespace detail {
+// f(i) for i in [lo, hi): the one loop that calls a Threads kernel, whether it runs serially
+// or chunk by chunk. Kept out of line so that f has a single call site, which GCC inlines
+// (with the serial loop and the chunks' loop each calling f, it inlined f into one and
+// called it out of line per item from the other: cg's preconditioner ran 4x slower on one
+// thread than on two).
+template <class F>
+[[gnu::noinline]] void run_range(F f, index_t lo, index_t hi) {
+  for (index_t i = lo; i < hi; ++i) f(i);
+}
+}  // namespace detail
+
 template <class F>
 void parallel_for(Threads s, index_t n, F f) {
   static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
   if (n <= 0) return;
   if (n < s.min_parallel || detail::single_thread().load(std::memory_order_relaxed)) {
-    for (index_t i = 0; i < n; ++i) f(i);
+    detail::run_range(f, 0, n);
     return;
   }
   // Contiguous chunks of up to 4096 items (at least 16 chunks), each a plain loop that
@@ -42,8 +54,7 @@ void parallel_for(Threads s, index_t n, F f) {
   std::for_each(std::execution::par, CountingIterator(0), CountingIterator(chunks),
                 [=](index_t c) {
                   const index_t lo = c * chunk;
-                  const index_t hi = lo + chunk < n ? lo + chunk : n;
-                  for (index_t i = lo; i < hi; ++i) f(i);
+                  detail::run_range(f, lo, lo + chunk < n ? lo + chunk : n);
                 });
 }
 
