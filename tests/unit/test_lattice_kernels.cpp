@@ -4,7 +4,9 @@
 // principal stresses, colouring, strength disorder, parameter validation, state round trip.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -127,9 +129,11 @@ TEST(LatticeForces, MatchSerialReferenceAndAreThreadIndependent) {
 
 // cg's preconditioner with the springs' diagonal cached once per relaxation gives the same
 // bits as walking every particle's bonds: intact particles read the cache, particles with a
-// broken bond (in contact or not) still walk theirs; walls add on top. 1 and 2 threads.
+// broken bond (in contact or not) still walk theirs, fixed ones get z = 0; walls add on top.
+// Serial, 1 and 2 threads; three reduction blocks.
 TEST(LatticeForces, CachedSpringDiagonalPreconditionsWithTheSameBits) {
   Lattice L = random_lattice(5);
+  for (index_t q = 0; q < L.particles.size(); q += 13) L.particles.flags[q] |= particle_fixed;
   const Walls w = test_walls();
   auto p = L.particles.view();
   const auto b = L.bonds.view();
@@ -141,17 +145,25 @@ TEST(LatticeForces, CachedSpringDiagonalPreconditionsWithTheSameBits) {
   for (real d : diag) (d >= 0 ? cached : walked) += 1;
   ASSERT_GT(cached, p.n / 10);  // both paths are exercised
   ASSERT_GT(walked, p.n / 10);
-  for (int threads : {1, 2}) {
+  ASSERT_GT(p.n, 2 * reduce_block);
+  std::vector<real> sx(p.n, 0.5), sy(p.n, -0.25);
+  for (index_t q = 0; q < p.n; ++q) sx[q] += 1e-3 * q;  // old z differs from particle to particle
+  std::vector<real> ax = sx, ay = sy;
+  const auto da = precondition(Serial{}, p, b, inc, w, 1e-12, ax.data(), ay.data());
+  EXPECT_NE(da.new_z, 0);
+  EXPECT_NE(da.old_z, 0);
+  EXPECT_EQ(ax[13], 0);
+  for (int threads : {0, 1, 2}) {
     set_thread_count(threads);
-    std::vector<real> ax(p.n, 0.5), ay(p.n, -0.25), bx = ax, by = ay;
-    const auto da = precondition(Threads{0}, p, b, inc, w, 1e-12, ax.data(), ay.data());
-    const auto db =
-        precondition(Threads{0}, p, b, inc, w, 1e-12, bx.data(), by.data(), diag.data());
+    std::vector<real> bx = sx, by = sy;
+    const auto db = threads == 0 ? precondition(Serial{}, p, b, inc, w, 1e-12, bx.data(),
+                                                by.data(), diag.data())
+                                 : precondition(Threads{0}, p, b, inc, w, 1e-12, bx.data(),
+                                                by.data(), diag.data());
     EXPECT_EQ(ax, bx) << threads;
     EXPECT_EQ(ay, by) << threads;
-    EXPECT_EQ(da.new_z, db.new_z);
-    EXPECT_EQ(da.old_z, db.old_z);
-    EXPECT_NE(da.new_z, 0);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(da.new_z), std::bit_cast<std::uint64_t>(db.new_z));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(da.old_z), std::bit_cast<std::uint64_t>(db.old_z));
   }
   set_thread_count(0);
 }
