@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -153,17 +154,20 @@ TEST(LatticeForces, CachedSpringDiagonalPreconditionsWithTheSameBits) {
   EXPECT_NE(da.new_z, 0);
   EXPECT_NE(da.old_z, 0);
   EXPECT_EQ(ax[13], 0);
-  for (int threads : {0, 1, 2}) {
+  for (int threads : {0, 1, 2}) {  // 0: Serial
     set_thread_count(threads);
-    std::vector<real> bx = sx, by = sy;
-    const auto db = threads == 0 ? precondition(Serial{}, p, b, inc, w, 1e-12, bx.data(),
-                                                by.data(), diag.data())
-                                 : precondition(Threads{0}, p, b, inc, w, 1e-12, bx.data(),
-                                                by.data(), diag.data());
-    EXPECT_EQ(ax, bx) << threads;
-    EXPECT_EQ(ay, by) << threads;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(da.new_z), std::bit_cast<std::uint64_t>(db.new_z));
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(da.old_z), std::bit_cast<std::uint64_t>(db.old_z));
+    for (const real* cache : std::initializer_list<const real*>{nullptr, diag.data()}) {
+      SCOPED_TRACE(testing::Message() << threads << " threads, " << (cache ? "cached" : "walked"));
+      std::vector<real> bx = sx, by = sy;
+      const auto db = threads == 0 ? precondition(Serial{}, p, b, inc, w, 1e-12, bx.data(),
+                                                  by.data(), cache)
+                                   : precondition(Threads{0}, p, b, inc, w, 1e-12, bx.data(),
+                                                  by.data(), cache);
+      EXPECT_EQ(ax, bx);
+      EXPECT_EQ(ay, by);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(da.new_z), std::bit_cast<std::uint64_t>(db.new_z));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(da.old_z), std::bit_cast<std::uint64_t>(db.old_z));
+    }
   }
   set_thread_count(0);
 }
