@@ -3,7 +3,10 @@
 // as the two-pass CSR form (bond_forces + gather_bond_forces_max_dot) on random broken bonds,
 // walls, body force, fext and fixed particles, odd and even nx and ny, both row shifts, on
 // Serial and on Threads with 1 and 2 threads, in double and in float, with walls reaching into
-// the bulk and few broken bonds; Mechanics' cg relaxation takes it, same bits.
+// the bulk and few broken bonds; Mechanics' cg relaxation takes it, same bits. The sor sweep's
+// four-lane form on the lattice (sor_stencil_simd4.hpp) gives sor_member_step's bits over
+// whole sweeps, on the same cases and with particles in free flight, both sweep orders, and
+// Mechanics' sor relaxation takes it, same bits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hydrofrac/core/bond_colouring.hpp"
 #include "hydrofrac/core/float_lattice.hpp"
 #include "hydrofrac/core/lattice_builder.hpp"
 #include "hydrofrac/core/mechanics.hpp"
@@ -281,10 +285,114 @@ TEST(LatticeStencil, SameBitsWithRowZeroShifted) {
   }
 }
 
-// Mechanics relaxes by cg on the stencil path when the bonds form a lattice; forgetting the
-// stencil (CSR path) gives the same bits after a whole relaxation.
-TEST(LatticeStencil, MechanicsRelaxationIsUnchanged) {
-  Lattice a = random_lattice(41, 48, 7);
+// Three sor sweeps (all colours) from L's positions with `inc` (a lattice: runs of four members
+// in vectors where the target has AVX; or not), each sweep's largest move and the positions.
+struct SorRun {
+  std::vector<real> x, y, maxd;
+};
+template <class Space>
+SorRun sor_sweeps(Space sp, const Lattice& L0, IncidenceView inc, const Colouring& c,
+                  index_t block, const Walls& w, real cap) {
+  Lattice L = L0;
+  const ParticleView p = L.particles.view();
+  const ColouringView cv{c.members.data(), c.first.data(), c.colours, block};
+  SorRun r;
+  for (int k = 0; k < 3; ++k)
+    r.maxd.push_back(sor_sweep(sp, p, L.bonds.view(), inc, w, BodyForce{1e-5, -2e-4}, cv, 1.1, cap));
+  r.x.assign(p.x, p.x + p.n);
+  r.y.assign(p.y, p.y + p.n);
+  return r;
+}
+
+void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
+  const IncidenceView inc = L.bonds.incidence();
+  ASSERT_GT(inc.lattice.nx, 0);
+  IncidenceView csr = inc;
+  csr.lattice = {};
+  const Colouring c = colour_bond_graph(L.bonds, L.particles.size());
+  ASSERT_EQ(c.colours, 3);
+  const SorRun ref = sor_sweeps(Serial{}, L, csr, c, 0, w, cap);
+  EXPECT_GT(ref.maxd[0], 0.0);
+  auto expect_same = [&](const SorRun& a, const char* what) {
+    for (std::size_t q = 0; q < a.x.size(); ++q) {
+      ASSERT_EQ(bits(a.x[q]), bits(ref.x[q])) << what << " x, particle " << q;
+      ASSERT_EQ(bits(a.y[q]), bits(ref.y[q])) << what << " y, particle " << q;
+    }
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(bits(a.maxd[k]), bits(ref.maxd[k])) << what << " sweep " << k;
+  };
+  const index_t wavefront = std::max<index_t>(c.bandwidth, 3 * L.bonds.incidence().lattice.nx);
+  expect_same(sor_sweeps(Serial{}, L, inc, c, 0, w, cap), "Serial");
+  expect_same(sor_sweeps(Serial{}, L, inc, c, wavefront, w, cap), "Serial, wavefront");
+  for (int threads : {1, 2}) {
+    set_thread_count(threads);
+    expect_same(sor_sweeps(Threads{0}, L, inc, c, 0, w, cap),
+                threads == 1 ? "Threads, 1 thread" : "Threads, 2 threads");
+    expect_same(sor_sweeps(Threads{0}, L, inc, c, wavefront, w, cap), "Threads, wavefront");
+  }
+  set_thread_count(0);
+}
+
+// random_lattice with the six bonds of one bulk particle broken and their rest lengths halved,
+// so that no spring acts on it: it moves in free flight (sor_member_step's other branch).
+Lattice with_free_particle(Lattice L) {
+  const index_t nx = L.bonds.incidence().lattice.nx, ny = L.particles.size() / nx;
+  const index_t q = (ny / 3) * nx + nx / 3;
+  const IncidenceView inc = L.bonds.incidence();
+  for (index_t k = inc.first[q]; k < inc.first[q + 1]; ++k) {
+    L.bonds.broken[inc.bond[k]] = 1;
+    L.bonds.rest[inc.bond[k]] *= 0.5;
+  }
+  L.particles.flags[q] &= ~particle_fixed;
+  return L;
+}
+
+// Walls just clear of the particles of the third column and row from each side (by a
+// thousandth of the spacing, where the positions are perturbed by up to 0.05): their
+// neighbours in that column or row touch the wall or have it within a step.
+Walls grazing_walls(const Lattice& L) {
+  const auto& p = L.particles;
+  const index_t nx = L.bonds.incidence().lattice.nx, ny = p.size() / nx;
+  const index_t l = (ny / 2) * nx + 3, r = (ny / 2) * nx + nx - 4, bt = 3 * nx + nx / 2,
+                t = (ny - 4) * nx + nx / 2;
+  Walls w;
+  w.left = p.x[l] - p.radius[l] - 1e-3;
+  w.right = p.x[r] + p.radius[r] + 1e-3;
+  w.bottom = p.y[bt] - p.radius[bt] - 1e-3;
+  w.top = p.y[t] + p.radius[t] + 1e-3;
+  w.k = 3.0;
+  w.active = wall_left | wall_right | wall_bottom | wall_top;
+  return w;
+}
+
+// The sor sweep: odd and even sizes, rows too short for a run of four members, several
+// reduction blocks of members (2048) and wavefront blocks; no walls, walls at the edges,
+// three spacings into the bulk (contact takes sor_member_step) and grazing particles (a step
+// into a wall takes it too); the cap binding (0.1 of the radius) and not (10 radii); bonds
+// broken 1 in 7 and 1 in 300; a particle in free flight.
+TEST(LatticeStencil, SorSweepSameBitsAsTheCsrForm) {
+  const index_t sizes[][2] = {{5, 4}, {13, 9}, {14, 6}, {40, 37}, {41, 30}, {97, 50}, {300, 19}};
+  std::uint64_t seed = 900;
+  for (const auto& nxy : sizes)
+    for (unsigned broken_one_in : {7u, 300u}) {
+      SCOPED_TRACE(testing::Message() << "nx " << nxy[0] << ", ny " << nxy[1] << ", broken 1 in "
+                                      << broken_one_in);
+      const Lattice L = with_free_particle(random_lattice(nxy[0], nxy[1], seed++, broken_one_in));
+      for (real cap : {0.1, 10.0}) {
+        SCOPED_TRACE(testing::Message() << "cap " << cap);
+        check_sor_matches_csr(L, Walls{}, cap);
+        check_sor_matches_csr(L, walls_for(L, 0.3), cap);
+        check_sor_matches_csr(L, walls_for(L, 2.9), cap);
+        if (nxy[0] >= 8 && nxy[1] >= 8) check_sor_matches_csr(L, grazing_walls(L), cap);
+      }
+    }
+}
+
+// A whole Mechanics relaxation of a random lattice by `scheme` on `threads` threads takes the
+// stencil path (the stencil force for cg, the four-lane sweep for sor, where the target has
+// AVX); forgetting the stencil (CSR path) gives the same bits.
+void check_relaxation_unchanged(RelaxScheme scheme, index_t nx, std::uint64_t seed, int threads,
+                                index_t max_iterations, index_t min_iterations) {
+  Lattice a = random_lattice(nx, 48, seed);
   for (index_t q = 0; q < a.particles.size(); ++q) {
     a.particles.fext_x[q] *= 1e-3;
     a.particles.fext_y[q] *= 1e-3;
@@ -293,26 +401,38 @@ TEST(LatticeStencil, MechanicsRelaxationIsUnchanged) {
   ASSERT_GT(a.bonds.incidence().lattice.nx, 0);
   b.bonds.lattice = {};
   MechanicsParams prm;
-  prm.scheme = RelaxScheme::cg;
+  prm.scheme = scheme;
   prm.tolerance = 1e-9;
-  prm.max_iterations = 300;
+  prm.max_iterations = max_iterations;
   prm.min_parallel = 0;
   prm.gravity = 9.81;
   prm.solid_density = 2.0;
   prm.particle_area = 1e-6;
   prm.walls[0] = {true, lattice_extent(a.particles).xmin + 0.2, 0, false, 0};
-  set_thread_count(2);
+  set_thread_count(threads);
   Mechanics ma(a.particles, a.bonds, prm), mb(b.particles, b.bonds, prm);
   const RelaxReport ra = ma.relax(), rb = mb.relax();
   set_thread_count(0);
   EXPECT_EQ(ra.iterations, rb.iterations);
   EXPECT_EQ(bits(ra.residual), bits(rb.residual));
-  EXPECT_GT(ra.iterations, 5);
+  EXPECT_GT(ra.iterations, min_iterations);
   for (index_t q = 0; q < a.particles.size(); ++q) {
     ASSERT_EQ(bits(a.particles.x[q]), bits(b.particles.x[q])) << q;
     ASSERT_EQ(bits(a.particles.y[q]), bits(b.particles.y[q])) << q;
   }
   EXPECT_EQ(bits(ma.compute_forces()), bits(mb.compute_forces()));
+}
+
+TEST(LatticeStencil, MechanicsRelaxationIsUnchanged) {
+  check_relaxation_unchanged(RelaxScheme::cg, 41, 7, 2, 300, 5);
+}
+
+// sor: the wavefront on one thread, colour after colour on two.
+TEST(LatticeStencil, MechanicsSorRelaxationIsUnchanged) {
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(testing::Message() << threads << " threads");
+    check_relaxation_unchanged(RelaxScheme::sor, 61, 8, threads, 200, 20);
+  }
 }
 
 }  // namespace

@@ -111,28 +111,41 @@ T join_in_order(index_t count, T init, Join join, Fill fill) {
 }
 }  // namespace detail
 
-// Deterministic reduction: returns init joined, in order, with the partial results of the
-// fixed blocks [b*B, (b+1)*B), each folded left from its first element f(lo). The blocks
-// depend only on n, so the bits are the same on every space and thread count.
-template <class Space, class T, class F, class Join = std::plus<>>
-T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
+// Deterministic reduction over the fixed blocks [b*B, (b+1)*B) of [0, n), B = reduce_block:
+// returns init joined, in order, with fold(lo, hi) of each block, the block's own result,
+// for kernels that take several items of a block at a time. The blocks depend only on n, so
+// the bits are the same on every space and thread count.
+template <class Space, class T, class Fold, class Join = std::plus<>>
+T parallel_reduce_blocks(Space s, index_t n, Fold fold, T init, Join join = {}) {
   if (n <= 0) return init;  // join_in_order's checks still apply: it is instantiated below
   const index_t nblocks = (n + reduce_block - 1) / reduce_block;
   auto block_value = [=](index_t b) {
     const index_t lo = b * reduce_block;
-    const index_t hi = std::min<index_t>(n, lo + reduce_block);
-    T acc = f(lo);
-    for (index_t i = lo + 1; i < hi; ++i) acc = join(acc, f(i));
-    return acc;
+    return fold(lo, std::min<index_t>(n, lo + reduce_block));
   };
   if (nblocks == 1) return join(init, block_value(0));
   // Each block is reduce_block items of work: go parallel over blocks when the whole
   // range is above the space's threshold.
   if constexpr (std::is_same_v<Space, Threads>)
     s.min_parallel = n >= s.min_parallel ? 0 : nblocks + 1;
-  return detail::join_in_order<F>(nblocks, init, join, [&](T* out) {
+  return detail::join_in_order<Fold>(nblocks, init, join, [&](T* out) {
     parallel_for(s, nblocks, [=](index_t b) { out[b] = block_value(b); });
   });
+}
+
+// Deterministic reduction: parallel_reduce_blocks with each block folded left from its first
+// element, f(lo), joined in order with f(lo + 1), ... f(hi - 1).
+template <class Space, class T, class F, class Join = std::plus<>>
+T parallel_reduce(Space s, index_t n, F f, T init, Join join = {}) {
+  static_assert(is_kernel_safe_v<F>, "kernel functors must be trivially copyable");
+  return parallel_reduce_blocks(
+      s, n,
+      [=](index_t lo, index_t hi) {
+        T acc = f(lo);
+        for (index_t i = lo + 1; i < hi; ++i) acc = join(acc, f(i));
+        return acc;
+      },
+      init, join);
 }
 
 // parallel_for_rows with a result per group: returns init joined, in group order, with

@@ -6,72 +6,38 @@
 // Fixed particles (particle_fixed) never move. All reductions are deterministic.
 #pragma once
 #include <cmath>
+#include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
-#include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/sor_step.hpp"
+#include "hydrofrac/kernels/sor_stencil_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
 
-// Local move along one axis: omega F / k, except that a step carrying a free particle into
-// a wall it does not touch yet stops at the wall surface and continues with the wall's
-// stiffness added (the exact local equilibrium of the piecewise-linear contact), so a stiff
-// wall cannot throw the sweep out (energy would rise by k_w d^2 / 2).
-template <class T>
-inline T sor_axis_step(T f, T k, T omega, T kw, T lo_edge, T hi_edge, bool has_lo, T lo_wall,
-                       bool has_hi, T hi_wall) {
-  T d = omega * f / k;
-  if (d > T(0) && has_hi) {
-    const T gap = hi_wall - hi_edge;
-    if (gap >= T(0) && d > gap) {
-      const T rest = f - k * gap;
-      d = gap + (rest > T(0) ? omega * rest / (k + kw) : T(0));
-    }
-  } else if (d < T(0) && has_lo) {
-    const T gap = lo_edge - lo_wall;
-    if (gap >= T(0) && -d > gap) {
-      const T rest = -f - k * gap;
-      d = -gap - (rest > T(0) ? omega * rest / (k + kw) : T(0));
-    }
-  }
-  return d;
-}
-
-// One Gauss-Seidel pass over the `count` particles members[0..count): each moves to
-// omega times its local equilibrium, dx = omega F_x / (sum k + wall k_w along x), likewise
-// y (the original code's sum F / sum k; walls counted on their own axis). Returns the largest displacement length [m].
+// One Gauss-Seidel pass over the `count` particles members[0..count) (sor_member_step on
+// each). Returns the largest displacement length [m]. On a perfect lattice (inc.lattice.nx
+// > 0), in double where the target has AVX, runs of four members three columns apart in a
+// bulk row (a colour class of the triangular lattice's 3-colouring) move in four-lane
+// vectors (sor_stencil_simd4.hpp): the same bits.
 template <class Space, class T>
 T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
                    BodyForceT<T> g, const index_t* members, index_t count, T omega, T cap_fraction) {
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>) {
+    if (inc.lattice.nx > 0)
+      return parallel_reduce_blocks(
+          s, count,
+          [=](index_t lo, index_t hi) {
+            return simd4::sor_stencil_members(p, b, inc, w, g, members, lo, hi, omega,
+                                              cap_fraction);
+          },
+          T(0), MaxJoin{});
+  }
+#endif
   return parallel_reduce(
       s, count,
-      [=](index_t m) {
-        const index_t q = members[m];
-        if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
-        const ParticleForce<T> f = particle_force_at(p, b, inc, w, g, q, p.x[q], p.y[q]);
-        const T cap = cap_fraction * p.radius[q];
-        T dx, dy;
-        if (f.kx > T(0) && f.ky > T(0)) {
-          const T r = p.radius[q];
-          dx = sor_axis_step(f.fx, f.kx, omega, w.k, p.x[q] - r, p.x[q] + r,
-                             (w.active & wall_left) != 0, w.left, (w.active & wall_right) != 0, w.right);
-          dy = sor_axis_step(f.fy, f.ky, omega, w.k, p.y[q] - r, p.y[q] + r,
-                             (w.active & wall_bottom) != 0, w.bottom, (w.active & wall_top) != 0, w.top);
-        } else {  // no spring or contact: free flight, one capped step along the force
-          const T fn = std::sqrt(f.fx * f.fx + f.fy * f.fy);
-          dx = fn > T(0) ? cap * f.fx / fn : T(0);
-          dy = fn > T(0) ? cap * f.fy / fn : T(0);
-        }
-        T len = std::sqrt(dx * dx + dy * dy);
-        if (len > cap) {
-          dx *= cap / len;
-          dy *= cap / len;
-          len = cap;
-        }
-        p.x[q] += dx;
-        p.y[q] += dy;
-        return len;
-      },
+      [=](index_t m) { return sor_member_step(p, b, inc, w, g, members[m], omega, cap_fraction); },
       T(0), MaxJoin{});
 }
 

@@ -1,0 +1,239 @@
+// The sor colour sweep (relax_kernels.hpp) on the perfect lattice, in explicit four-lane
+// double vectors (simd4.hpp): a colour class of the triangular lattice's 3-colouring holds
+// every third particle of a row, so four members q, q + 3, q + 6, q + 9 of a bulk row move
+// together, in one vector, and eight in two written side by side (their dependency chains
+// overlap: 1.1-1.5x against one vector at a time, 21 December). Their positions and their
+// neighbours' come from three rows of twelve consecutive values each, de-interleaved
+// (every_third); their bonds are fixed offsets, nine bonds apart. Per lane the same
+// operations in the same order as sor_member_step (sor_step.hpp): the same bits. A run of
+// which one member touches a wall, would step into one, or has no spring acting takes
+// sor_member_step instead, as do the members outside the bulk and those no run covers.
+// The whole sor sweep: 1.5-2.3x faster than sor_member_step alone (docs/performance-log.md).
+#pragma once
+#include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/lattice_stencil.hpp"
+#include "hydrofrac/kernels/simd4.hpp"
+#include "hydrofrac/kernels/sor_step.hpp"
+#include "hydrofrac/kernels/views.hpp"
+
+#if HF_SIMD4
+#include <immintrin.h>
+
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace hf::simd4 {
+
+// Lanes v[0], v[9], v[18], v[27] (lo) and v[1], v[10], v[19], v[28] (hi): a bond of each of
+// four members three columns apart (three bonds per column) and the bond after it.
+inline void every_ninth_pair(const double* v, d4& lo, d4& hi) {
+  const __m256d m0 = _mm256_loadu2_m128d(v + 18, v), m1 = _mm256_loadu2_m128d(v + 27, v + 9);
+  lo = reinterpret_cast<d4>(_mm256_unpacklo_pd(m0, m1));
+  hi = reinterpret_cast<d4>(_mm256_unpackhi_pd(m0, m1));
+}
+inline d4 every_ninth(const double* v) { return d4{v[0], v[9], v[18], v[27]}; }
+inline d4 every_third_lane(const double* v) { return d4{v[0], v[3], v[6], v[9]}; }
+
+// sor_member_step of the 4 V members q + 3 l, l = 0 .. 4 V - 1, of bulk row j, i the column
+// of q (1 <= j <= ny - 2, 2 <= i, i + 12 V - 3 <= nx - 3: every read lies in rows j - 1 .. j +
+// 1, and the bond to W is the E one of the column before, which column 0 of a row with s = 0
+// lacks), in V vectors of four lanes (vector v: members q + 12 v + 3 l, l = 0 .. 3), each
+// step of the V vectors written together so that their dependency chains overlap. On
+// success moves them, sets their move lengths (moved[v] lane l) and returns true; otherwise
+// (a lane touches a wall, would step into one, or has no spring acting) writes nothing and
+// returns false.
+template <int V>
+[[gnu::always_inline]] inline bool sor_stencil_block(const ParticleViewT<double>& p,
+                                                     const BondViewT<double>& b,
+                                                     LatticeStencil st, const WallsT<double>& w,
+                                                     BodyForceT<double> g, index_t q, index_t i,
+                                                     index_t j, double omega,
+                                                     double cap_fraction, d4 (&moved)[V]) {
+  const index_t nx = st.nx, s = row_shift(st, j);
+  // q's bonds: to W (eb), E (eb + 3), up (i - 1 + s) (eb + 4), up (i + s) (eb + 5); to its
+  // down neighbours (i - 1 + s) (ed) and (i + s) (ed + 2), the up bonds of the row below.
+  // Member q + 3 l's are 9 l further on.
+  const index_t eb = row_first_bond(st, j) - 4 + s + 3 * i;
+  const index_t ed = row_first_bond(st, j - 1) + 1 + (s ^ 1) + 3 * (i - 1 + s);
+  const std::uint8_t* const brk = b.broken;
+  std::uint64_t any_broken = 0;
+#pragma GCC unroll 8
+  for (int l = 0; l < 4 * V; ++l) {
+    std::uint64_t f8;
+    std::uint32_t f4;
+    std::memcpy(&f8, brk + eb + 9 * l, 8);
+    std::memcpy(&f4, brk + ed + 9 * l, 4);
+    any_broken |= (f8 & 0x0000ffffff0000ffull) | (f4 & 0x00ff00ffu);
+  }
+  // neighbours in bond order: down (2), W, E, up (2)
+  d4 xq[V], yq[V], x[V][6], y[V][6], rest[V][6], k[V][6], unused;
+  std::ptrdiff_t e[V][6];
+#pragma GCC unroll 8
+  for (int v = 0; v < V; ++v) {
+    const index_t o = q + 12 * v;
+    every_third(p.x + o - 1, x[v][2], xq[v], x[v][3]);
+    every_third(p.y + o - 1, y[v][2], yq[v], y[v][3]);
+    every_third(p.x + o - nx - 1 + s, x[v][0], x[v][1], unused);
+    every_third(p.y + o - nx - 1 + s, y[v][0], y[v][1], unused);
+    every_third(p.x + o + nx - 1 + s, x[v][4], x[v][5], unused);
+    every_third(p.y + o + nx - 1 + s, y[v][4], y[v][5], unused);
+    const std::ptrdiff_t ebv = eb + 36 * v, edv = ed + 36 * v;
+    const std::ptrdiff_t ev[6] = {edv, edv + 2, ebv, ebv + 3, ebv + 4, ebv + 5};
+#pragma GCC unroll 8
+    for (int d = 0; d < 6; ++d) e[v][d] = ev[d];
+    every_ninth_pair(b.rest + ebv + 3, rest[v][3], rest[v][4]);
+    every_ninth_pair(b.k + ebv + 3, k[v][3], k[v][4]);
+#pragma GCC unroll 8
+    for (int d : {0, 1, 2, 5}) {
+      rest[v][d] = every_ninth(b.rest + ev[d]);
+      k[v][d] = every_ninth(b.k + ev[d]);
+    }
+  }
+  d4 fx[V] = {}, fy[V] = {}, ks[V] = {};
+#pragma GCC unroll 8
+  for (int d = 0; d < 6; ++d) {  // particle_force_at's springs, in its (CSR) order
+#pragma GCC unroll 8
+    for (int v = 0; v < V; ++v) {
+      const d4 dx = x[v][d] - xq[v], dy = y[v][d] - yq[v];
+      const d4 len = simd4::sqrt(dx * dx + dy * dy);
+      const d4 stretch = len - rest[v][d];
+      d4 f = k[v][d] * stretch;
+      if (any_broken) {
+        const std::uint8_t* const be = brk + e[v][d];
+        const m4 broken = {be[0] ? -1 : 0, be[9] ? -1 : 0, be[18] ? -1 : 0, be[27] ? -1 : 0};
+        f = (broken & ~(stretch < d4{})) ? d4{} : f;
+        ks[v] = (~broken | (len < rest[v][d])) ? ks[v] + k[v][d] : ks[v];
+      } else {
+        ks[v] = ks[v] + k[v][d];
+      }
+      const m4 apart = len > d4{};
+      const d4 sc = f / len;
+      fx[v] = apart ? fx[v] + sc * dx : fx[v];
+      fy[v] = apart ? fy[v] + sc * dy : fy[v];
+    }
+  }
+  m4 fail = {};
+  d4 r[V];
+#pragma GCC unroll 8
+  for (int v = 0; v < V; ++v) {
+    fail |= ~(ks[v] > d4{});  // no spring acting: free flight
+    r[v] = every_third_lane(p.radius + q + 12 * v);
+    if (w.active) {  // add_wall_force adds nothing: no lane touches a wall
+      if (w.active & wall_left) fail |= splat(w.left) - (xq[v] - r[v]) > d4{};
+      if (w.active & wall_right) fail |= (xq[v] + r[v]) - splat(w.right) > d4{};
+      if (w.active & wall_bottom) fail |= splat(w.bottom) - (yq[v] - r[v]) > d4{};
+      if (w.active & wall_top) fail |= (yq[v] + r[v]) - splat(w.top) > d4{};
+    }
+  }
+  if (any(fail)) return false;
+  d4 dx[V], dy[V];
+#pragma GCC unroll 8
+  for (int v = 0; v < V; ++v) {
+    fx[v] += splat(g.fx);
+    fy[v] += splat(g.fy);
+    if (p.fext_x) fx[v] += every_third_lane(p.fext_x + q + 12 * v);
+    if (p.fext_y) fy[v] += every_third_lane(p.fext_y + q + 12 * v);
+    const d4 om = splat(omega);
+    dx[v] = om * fx[v] / ks[v];  // sor_axis_step without a wall in reach
+    dy[v] = om * fy[v] / ks[v];
+    if (w.active) {
+      auto into = [&](unsigned lo_bit, double lo_wall, unsigned hi_bit, double hi_wall, d4 c,
+                      d4 d) {
+        if (w.active & hi_bit) {
+          const d4 gap = splat(hi_wall) - (c + r[v]);
+          fail |= (d > d4{}) & (gap >= d4{}) & (d > gap);
+        }
+        if (w.active & lo_bit) {
+          const d4 gap = (c - r[v]) - splat(lo_wall);
+          fail |= (d < d4{}) & (gap >= d4{}) & (-d > gap);
+        }
+      };
+      into(wall_left, w.left, wall_right, w.right, xq[v], dx[v]);
+      into(wall_bottom, w.bottom, wall_top, w.top, yq[v], dy[v]);
+    }
+  }
+  if (w.active && any(fail)) return false;
+#pragma GCC unroll 8
+  for (int v = 0; v < V; ++v) {
+    const index_t o = q + 12 * v;
+    const d4 cap = splat(cap_fraction) * r[v];
+    d4 len = simd4::sqrt(dx[v] * dx[v] + dy[v] * dy[v]);
+    const m4 over = len > cap;
+    if (any(over)) {
+      const d4 ratio = cap / len;
+      dx[v] = over ? dx[v] * ratio : dx[v];
+      dy[v] = over ? dy[v] * ratio : dy[v];
+      len = over ? cap : len;
+    }
+    d4 nxq = xq[v] + dx[v], nyq = yq[v] + dy[v];
+    if (p.flags &&
+        ((p.flags[o] | p.flags[o + 3] | p.flags[o + 6] | p.flags[o + 9]) & particle_fixed)) {
+      const m4 fixed = {p.flags[o] & particle_fixed ? -1 : 0,
+                        p.flags[o + 3] & particle_fixed ? -1 : 0,
+                        p.flags[o + 6] & particle_fixed ? -1 : 0,
+                        p.flags[o + 9] & particle_fixed ? -1 : 0};
+      nxq = fixed ? xq[v] : nxq;
+      nyq = fixed ? yq[v] : nyq;
+      len = fixed ? d4{} : len;
+    }
+#pragma GCC unroll 8
+    for (int l = 0; l < 4; ++l) {
+      p.x[o + 3 * l] = nxq[l];
+      p.y[o + 3 * l] = nyq[l];
+    }
+    moved[v] = len;
+  }
+  return true;
+}
+
+// sor_member_step on members[lo .. hi) in order (lattice stencil in inc.lattice), runs of four
+// in vectors; returns their move lengths folded left from the first (parallel_reduce's fold).
+inline double sor_stencil_members(ParticleViewT<double> p, BondViewT<double> b,
+                                  IncidenceView inc, const WallsT<double>& w,
+                                  BodyForceT<double> g, const index_t* members, index_t lo,
+                                  index_t hi, double omega, double cap_fraction) {
+  const LatticeStencil st = inc.lattice;
+  // The first member's length starts the fold, as parallel_reduce's f(lo).
+  index_t m = lo;
+  double acc = 0;
+  bool first = true;
+  auto fold = [&](double len) {
+    acc = first ? len : MaxJoin{}(acc, len);
+    first = false;
+  };
+  // Runs of 4 V members three columns apart in a bulk row: in vectors, or (one lane takes a
+  // branch the vectors do not) all of them by sor_member_step.
+  auto run = [&](auto vectors, index_t q, index_t i, index_t j) {
+    constexpr int V = decltype(vectors)::value;
+    if (m + 4 * V > hi || i + 12 * V - 3 > st.nx - 3) return false;
+    for (int l = 1; l < 4 * V; ++l)
+      if (members[m + l] != q + 3 * l) return false;
+    d4 moved[V];
+    if (sor_stencil_block<V>(p, b, st, w, g, q, i, j, omega, cap_fraction, moved)) {
+#pragma GCC unroll 8
+      for (int v = 0; v < V; ++v)
+        for (int l = 0; l < 4; ++l) fold(moved[v][l]);
+    } else {
+      for (int l = 0; l < 4 * V; ++l)
+        fold(sor_member_step(p, b, inc, w, g, q + 3 * l, omega, cap_fraction));
+    }
+    m += 4 * V;
+    return true;
+  };
+  while (m < hi) {
+    const index_t q = members[m];
+    const index_t j = q / st.nx, i = q - j * st.nx;
+    if (j >= 1 && j <= st.ny - 2 && i >= 2) {
+      if (run(std::integral_constant<int, 2>{}, q, i, j) ||
+          run(std::integral_constant<int, 1>{}, q, i, j))
+        continue;
+    }
+    fold(sor_member_step(p, b, inc, w, g, q, omega, cap_fraction));
+    ++m;
+  }
+  return acc;
+}
+
+}  // namespace hf::simd4
+#endif
