@@ -1,14 +1,15 @@
 // The sor colour sweep (relax_kernels.hpp) on the perfect lattice, in explicit four-lane
-// double vectors (simd4.hpp): a colour class of the triangular lattice's 3-colouring holds
+// double vectors (simd4.hpp). A colour class of the triangular lattice's 3-colouring holds
 // every third particle of a row, so four members q, q + 3, q + 6, q + 9 of a bulk row move
-// together, in one vector, and eight in two written side by side (their dependency chains
-// overlap: 1.1-1.5x against one vector at a time, 21 December). Their positions and their
-// neighbours' come from three rows of twelve consecutive values each, de-interleaved
-// (every_third); their bonds are fixed offsets, nine bonds apart. Per lane the same
-// operations in the same order as sor_member_step (sor_step.hpp): the same bits. A run of
-// which one member touches a wall, would step into one, or has no spring acting takes
-// sor_member_step instead, as do the members outside the bulk and those no run covers.
-// The whole sor sweep: 1.5-2.3x faster than sor_member_step alone (docs/performance-log.md).
+// together in one vector, and eight in two vectors written side by side, so that their
+// dependency chains overlap (21 December, against one vector at a time: the whole sweep
+// 1.25-1.7x faster by minimums, 1.07-1.46x by medians). Their positions and their neighbours'
+// come from three rows of twelve consecutive values each, de-interleaved (every_third); their
+// bonds are fixed offsets, nine bonds apart. Per lane the same operations in the same order
+// as sor_member_step (sor_step.hpp): the same bits. A run in which one member touches a wall,
+// would step into one, or has no spring acting takes sor_member_step instead, as do the
+// members outside the bulk and those no run covers. The whole sor sweep: 1.9-2.2x faster
+// than sor_member_step alone (docs/performance-log.md).
 #pragma once
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/lattice_stencil.hpp"
