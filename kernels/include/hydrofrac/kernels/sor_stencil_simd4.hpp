@@ -33,8 +33,6 @@ inline void every_ninth_pair(const double* v, d4& lo, d4& hi) {
   lo = reinterpret_cast<d4>(_mm256_unpacklo_pd(m0, m1));
   hi = reinterpret_cast<d4>(_mm256_unpackhi_pd(m0, m1));
 }
-inline d4 every_ninth(const double* v) { return d4{v[0], v[9], v[18], v[27]}; }
-inline d4 every_third_lane(const double* v) { return d4{v[0], v[3], v[6], v[9]}; }
 
 // sor_member_step of the 4 V members q + 3 l, l = 0 .. 4 V - 1, of bulk row j, i the column
 // of q (1 <= j <= ny - 2, 2 <= i, i + 12 V - 3 <= nx - 3: every read lies in rows j - 1 .. j +
@@ -87,8 +85,8 @@ template <int V>
     every_ninth_pair(b.k + ebv + 3, k[v][3], k[v][4]);
 #pragma GCC unroll 8
     for (int d : {0, 1, 2, 5}) {
-      rest[v][d] = every_ninth(b.rest + ev[d]);
-      k[v][d] = every_ninth(b.k + ev[d]);
+      rest[v][d] = gather(b.rest + ev[d], 9);
+      k[v][d] = gather(b.k + ev[d], 9);
     }
   }
   d4 fx[V] = {}, fy[V] = {}, ks[V] = {};
@@ -119,7 +117,7 @@ template <int V>
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
     fail |= ~(ks[v] > d4{});  // no spring acting: free flight
-    r[v] = every_third_lane(p.radius + q + 12 * v);
+    r[v] = gather(p.radius + q + 12 * v, 3);
     if (w.active) {  // add_wall_force adds nothing: no lane touches a wall
       if (w.active & wall_left) fail |= splat(w.left) - (xq[v] - r[v]) > d4{};
       if (w.active & wall_right) fail |= (xq[v] + r[v]) - splat(w.right) > d4{};
@@ -133,8 +131,8 @@ template <int V>
   for (int v = 0; v < V; ++v) {
     fx[v] += splat(g.fx);
     fy[v] += splat(g.fy);
-    if (p.fext_x) fx[v] += every_third_lane(p.fext_x + q + 12 * v);
-    if (p.fext_y) fy[v] += every_third_lane(p.fext_y + q + 12 * v);
+    if (p.fext_x) fx[v] += gather(p.fext_x + q + 12 * v, 3);
+    if (p.fext_y) fy[v] += gather(p.fext_y + q + 12 * v, 3);
     const d4 om = splat(omega);
     dx[v] = om * fx[v] / ks[v];  // sor_axis_step without a wall in reach
     dy[v] = om * fy[v] / ks[v];
@@ -178,11 +176,8 @@ template <int V>
       nyq = fixed ? yq[v] : nyq;
       len = fixed ? d4{} : len;
     }
-#pragma GCC unroll 8
-    for (int l = 0; l < 4; ++l) {
-      p.x[o + 3 * l] = nxq[l];
-      p.y[o + 3 * l] = nyq[l];
-    }
+    scatter(p.x + o, 3, nxq);
+    scatter(p.y + o, 3, nyq);
     moved[v] = len;
   }
   return true;
