@@ -21,6 +21,7 @@
 //   the same at T = float (BM_stencil_forces_float): 56 B.
 //   sor sweep (all colours), per particle: lattice_forces' 159 B + flags 1 + x, y written 16
 //                                                                                 -> 176 B;
+//     the same on any bond list (BM_sor_sweep_csr, the lattice's stencil forgotten);
 //     sor colour sweep: the same 176 B per member of the colour (its neighbours' positions
 //     are the other colours' and assumed to hit cache).
 //   cg iteration, per particle: 2 line moves (2 x 48 B: x, y, dx, dy read, x, y written) +
@@ -174,19 +175,25 @@ struct SorBench : LatticeBench {
 // wavefront over blocks of max(bandwidth, 16 384) particles on one thread, colour after colour
 // on two); "plain" sweeps colour after colour over the whole lattice on any thread count, the
 // same bits with every array streamed once per colour.
-void sor_sweep_bench(benchmark::State& state, bool as_relax_sor) {
+// "csr": as relax_sor runs it, with the lattice's stencil forgotten, as on any other bond list
+// (each member's force by the CSR gather, four members at a time).
+void sor_sweep_bench(benchmark::State& state, bool as_relax_sor, bool csr = false) {
   SorBench s(state);
   ColouringView col = s.m.sor_order();
   if (!as_relax_sor) col.block = 0;
+  IncidenceView inc = s.inc;
+  if (csr) inc.lattice = {};
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        sor_sweep(Threads{}, s.p, s.b, s.inc, Walls{}, BodyForce{}, col, 1.1, 0.1));
+        sor_sweep(Threads{}, s.p, s.b, inc, Walls{}, BodyForce{}, col, 1.1, 0.1));
   hfbench::report_bandwidth(state, s.p.n, 176.0, probe_size(s.p.n), s.threads);
 }
 void BM_sor_sweep(benchmark::State& state) { sor_sweep_bench(state, true); }
 void BM_sor_sweep_plain(benchmark::State& state) { sor_sweep_bench(state, false); }
+void BM_sor_sweep_csr(benchmark::State& state) { sor_sweep_bench(state, true, true); }
 BENCHMARK(BM_sor_sweep_plain)->Apply(lattice_sizes);
 BENCHMARK(BM_sor_sweep)->Apply(lattice_sizes);
+BENCHMARK(BM_sor_sweep_csr)->Apply(lattice_sizes);
 
 // One colour class of the sor sweep (the first; a third of the particles): per member.
 void BM_sor_colour_sweep(benchmark::State& state) {

@@ -142,7 +142,7 @@ def targets(results):
     bw_target("relaxation sweep (cg iteration, stencil) >= 10^6 particles: >= 50 % of probe",
               r"^BM_cg_iteration_stencil/nx:(1000|3162)/", 0.5)
     bw_target("relaxation sweep (sor, all colours) >= 10^6 particles: >= 50 % of probe",
-              r"^BM_sor_sweep/nx:(1000|3162)/", 0.5)
+              r"^BM_sor_sweep(_csr)?/nx:(1000|3162)/", 0.5)
     for axis in ("x", "y"):
         hits = find(results, rf"^BM_thomas_{axis}<\d+>/n:4096/")
         if not hits:

@@ -6,7 +6,9 @@
 // the bulk and few broken bonds; Mechanics' cg relaxation takes it, same bits. The sor sweep's
 // four-lane form on the lattice (sor_stencil_simd4.hpp) gives sor_member_step's bits over
 // whole sweeps, on the same cases and with particles in free flight, both sweep orders, and
-// Mechanics' sor relaxation takes it, same bits.
+// Mechanics' sor relaxation takes it, same bits. The fused CSR force gather and the sor sweep
+// off the lattice, four particles at a time (csr_force_simd4.hpp), give the scalar
+// particle-by-particle bits, on the lattice's bond list and on a thinned one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -304,6 +306,54 @@ SorRun sor_sweeps(Space sp, const Lattice& L0, IncidenceView inc, const Colourin
   return r;
 }
 
+// The reference: the same three sweeps with sor_member_step member after member, colour
+// after colour, written out here (no kernel's vector form).
+SorRun scalar_sor_sweeps(const Lattice& L0, IncidenceView inc, const Colouring& c, const Walls& w,
+                         real cap) {
+  Lattice L = L0;
+  const ParticleView p = L.particles.view();
+  SorRun r;
+  for (int k = 0; k < 3; ++k) {
+    real maxd = 0;
+    for (index_t m = 0; m < c.first[c.colours]; ++m)
+      maxd = std::max(maxd, sor_member_step(p, L.bonds.view(), inc, w, BodyForce{1e-5, -2e-4},
+                                            c.members[m], 1.1, cap));
+    r.maxd.push_back(maxd);
+  }
+  r.x.assign(p.x, p.x + p.n);
+  r.y.assign(p.y, p.y + p.n);
+  return r;
+}
+
+// L's incidences without every fifth bond of the list (the bonds stay, unreferenced): a bond
+// list that is not the lattice, with particles of two to six bonds side by side.
+struct ThinnedIncidence {
+  std::vector<index_t> first, bond;
+  IncidenceView view() const {
+    return {first.data(), bond.data(), static_cast<index_t>(first.size()) - 1, {}};
+  }
+};
+ThinnedIncidence thinned(const Lattice& L) {
+  const IncidenceView inc = L.bonds.incidence();
+  ThinnedIncidence t;
+  t.first.push_back(0);
+  for (index_t q = 0; q < inc.n; ++q) {
+    for (index_t k = inc.first[q]; k < inc.first[q + 1]; ++k)
+      if (inc.bond[k] % 5 != 2) t.bond.push_back(inc.bond[k]);
+    t.first.push_back(static_cast<index_t>(t.bond.size()));
+  }
+  return t;
+}
+
+// a gives ref's bits: positions and each sweep's largest move.
+void expect_same_run(const SorRun& a, const SorRun& ref, const char* what) {
+  for (std::size_t q = 0; q < a.x.size(); ++q) {
+    ASSERT_EQ(bits(a.x[q]), bits(ref.x[q])) << what << " x, particle " << q;
+    ASSERT_EQ(bits(a.y[q]), bits(ref.y[q])) << what << " y, particle " << q;
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(bits(a.maxd[k]), bits(ref.maxd[k])) << what << " sweep " << k;
+}
+
 void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
   const IncidenceView inc = L.bonds.incidence();
   ASSERT_GT(inc.lattice.nx, 0);
@@ -311,16 +361,11 @@ void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
   csr.lattice = {};
   const Colouring c = colour_bond_graph(L.bonds, L.particles.size());
   ASSERT_EQ(c.colours, 3);
-  const SorRun ref = sor_sweeps(Serial{}, L, csr, c, 0, w, cap);
+  const SorRun ref = scalar_sor_sweeps(L, csr, c, w, cap);
   EXPECT_GT(ref.maxd[0], 0.0);
-  auto expect_same = [&](const SorRun& a, const char* what) {
-    for (std::size_t q = 0; q < a.x.size(); ++q) {
-      ASSERT_EQ(bits(a.x[q]), bits(ref.x[q])) << what << " x, particle " << q;
-      ASSERT_EQ(bits(a.y[q]), bits(ref.y[q])) << what << " y, particle " << q;
-    }
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(bits(a.maxd[k]), bits(ref.maxd[k])) << what << " sweep " << k;
-  };
+  auto expect_same = [&](const SorRun& a, const char* what) { expect_same_run(a, ref, what); };
   const index_t wavefront = std::max<index_t>(c.bandwidth, 3 * L.bonds.incidence().lattice.nx);
+  expect_same(sor_sweeps(Serial{}, L, csr, c, 0, w, cap), "CSR, Serial");
   expect_same(sor_sweeps(Serial{}, L, inc, c, 0, w, cap), "Serial");
   expect_same(sor_sweeps(Serial{}, L, inc, c, wavefront, w, cap), "Serial, wavefront");
   for (int threads : {1, 2}) {
@@ -328,7 +373,15 @@ void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
     expect_same(sor_sweeps(Threads{0}, L, inc, c, 0, w, cap),
                 threads == 1 ? "Threads, 1 thread" : "Threads, 2 threads");
     expect_same(sor_sweeps(Threads{0}, L, inc, c, wavefront, w, cap), "Threads, wavefront");
+    expect_same(sor_sweeps(Threads{0}, L, csr, c, 0, w, cap), "CSR, Threads");
   }
+  set_thread_count(0);
+  // A bond list that is not the lattice (the full list's colouring still holds for it).
+  const ThinnedIncidence t = thinned(L);
+  const SorRun tref = scalar_sor_sweeps(L, t.view(), c, w, cap);
+  expect_same_run(sor_sweeps(Serial{}, L, t.view(), c, 0, w, cap), tref, "thinned, Serial");
+  set_thread_count(2);
+  expect_same_run(sor_sweeps(Threads{0}, L, t.view(), c, 0, w, cap), tref, "thinned, 2 threads");
   set_thread_count(0);
 }
 
@@ -384,6 +437,51 @@ TEST(LatticeStencil, SorSweepSameBitsAsTheCsrForm) {
         check_sor_matches_csr(L, walls_for(L, 2.9), cap);
         if (nxy[0] >= 8 && nxy[1] >= 8) check_sor_matches_csr(L, grazing_walls(L), cap);
       }
+    }
+}
+
+// lattice_forces (four particles at a time where the target has AVX: csr_force_simd4.hpp)
+// gives the bits of particle_force_at particle by particle, on the lattice's bond list and on
+// a thinned one, with broken bonds (1 in 7 and 1 in 300, some repelling), a coincident pair,
+// walls none, at the edges and three spacings deep, body force and fext, on Serial and on 1
+// and 2 threads.
+TEST(LatticeForces, FusedGatherSameBitsAsParticleByParticle) {
+  const index_t sizes[][2] = {{5, 4}, {13, 9}, {40, 37}, {97, 50}};
+  std::uint64_t seed = 1300;
+  const BodyForce g{1e-5, -2e-4};
+  for (const auto& nxy : sizes)
+    for (unsigned broken_one_in : {7u, 300u}) {
+      Lattice L = random_lattice(nxy[0], nxy[1], seed++, broken_one_in);
+      const ThinnedIncidence t = thinned(L);
+      const ParticleView p = L.particles.view();
+      const BondView b = L.bonds.view();
+      for (const IncidenceView inc : {L.bonds.incidence(), t.view()})
+        for (const Walls& w : {Walls{}, walls_for(L, 0.3), walls_for(L, 2.9)}) {
+          SCOPED_TRACE(testing::Message() << "nx " << nxy[0] << ", ny " << nxy[1] << ", broken 1 in "
+                                          << broken_one_in << ", thinned " << (inc.bond != L.bonds.incidence().bond)
+                                          << ", walls " << w.active << " at " << w.left);
+          std::vector<real> rx(p.n), ry(p.n);
+          for (index_t q = 0; q < p.n; ++q) {
+            const ParticleForce<real> f = particle_force_at(p, b, inc, w, g, q, p.x[q], p.y[q]);
+            rx[q] = f.fx;
+            ry[q] = f.fy;
+          }
+          auto expect_same = [&](const char* what) {
+            for (index_t q = 0; q < p.n; ++q) {
+              ASSERT_EQ(bits(p.fx[q]), bits(rx[q])) << what << " fx, particle " << q;
+              ASSERT_EQ(bits(p.fy[q]), bits(ry[q])) << what << " fy, particle " << q;
+            }
+          };
+          lattice_forces(Serial{}, p, b, inc, w, g);
+          expect_same("Serial");
+          for (int threads : {1, 2}) {
+            set_thread_count(threads);
+            std::fill(p.fx, p.fx + p.n, 0.0);
+            lattice_forces(Threads{0}, p, b, inc, w, g);
+            expect_same(threads == 1 ? "1 thread" : "2 threads");
+          }
+          set_thread_count(0);
+        }
     }
 }
 

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
+#include "hydrofrac/kernels/csr_force_simd4.hpp"
 #include "hydrofrac/kernels/sor_step.hpp"
 #include "hydrofrac/kernels/sor_stencil_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -19,7 +20,8 @@ namespace hf {
 // each). Returns the largest displacement length [m]. On a perfect lattice (inc.lattice.nx
 // > 0), in double where the target has AVX, runs of four members three columns apart in a
 // bulk row (a colour class of the triangular lattice's 3-colouring) move in four-lane
-// vectors (sor_stencil_simd4.hpp): the same bits.
+// vectors (sor_stencil_simd4.hpp); on any other bond list four members' forces are taken at
+// a time (csr_force_simd4.hpp): the same bits.
 template <class Space, class T>
 T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
                    BodyForceT<T> g, const index_t* members, index_t count, T omega, T cap_fraction) {
@@ -33,6 +35,12 @@ T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
                                               cap_fraction);
           },
           T(0), MaxJoin{});
+    return parallel_reduce_blocks(
+        s, count,
+        [=](index_t lo, index_t hi) {
+          return simd4::sor_csr_members(p, b, inc, w, g, members, lo, hi, omega, cap_fraction);
+        },
+        T(0), MaxJoin{});
   }
 #endif
   return parallel_reduce(

@@ -11,16 +11,27 @@
 #pragma once
 #include <cstddef>
 
+#include "hydrofrac/exec/types.hpp"
+
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__AVX__)
 #define HF_SIMD4 1
 #else
 #define HF_SIMD4 0
 #endif
 
+#if HF_SIMD4
+#include <immintrin.h>
+#endif
+
 namespace hf::simd4 {
 
 #if HF_SIMD4
 using d4 = double __attribute__((vector_size(32)));
+using m4 = long long __attribute__((vector_size(32)));  // a lane mask: all ones or zero
+
+inline d4 splat(double v) { return d4{v, v, v, v}; }
+inline bool any(m4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
+inline d4 sqrt(d4 v) { return reinterpret_cast<d4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
 
 inline d4 load(const double* p) {
   d4 v;
@@ -32,6 +43,19 @@ inline void store(double* p, d4 v) { __builtin_memcpy(p, &v, sizeof v); }
 // Lanes from four separate places (the ragged end of a block).
 inline d4 gather(const double* p, std::ptrdiff_t stride) {
   return d4{p[0], p[stride], p[2 * stride], p[3 * stride]};
+}
+// Lanes p[i[0]], .., p[i[3]] by four scalar loads, and an index the compiler must take as
+// it is. GCC's vectoriser otherwise turns such lanes, and the index loads before them, into
+// hardware gathers: on the Intel VM of 21 December (Ice Lake-SP) a gather of four doubles
+// took 6.6 times as long as the four loads (csr_force_simd4.hpp 1.5x slower with them).
+inline d4 load_lanes(const double* p, const index_t (&i)[4]) {
+  const __m128d lo = _mm_loadh_pd(_mm_load_sd(p + i[0]), p + i[1]);
+  const __m128d hi = _mm_loadh_pd(_mm_load_sd(p + i[2]), p + i[3]);
+  return reinterpret_cast<d4>(_mm256_set_m128d(hi, lo));
+}
+inline index_t opaque(index_t v) {
+  __asm__("" : "+r"(v));
+  return v;
 }
 inline void scatter(double* p, std::ptrdiff_t stride, d4 v) {
   p[0] = v[0];

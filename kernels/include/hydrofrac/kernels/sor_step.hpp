@@ -1,11 +1,12 @@
 // The original code's sor move of one particle (SPEC.md section 2, "Relaxation"): to omega
 // times its local equilibrium, dx = omega sum F / sum k, walls taken exactly, capped at a
 // fraction of its radius. sor_colour_sweep (relax_kernels.hpp) runs it over a colour class;
-// sor_stencil_simd4.hpp runs it four members at a time on the perfect lattice, same bits.
+// sor_stencil_simd4.hpp runs it four members at a time on the perfect lattice, and
+// csr_force_simd4.hpp four members' forces at a time on any bond list: the same bits.
 #pragma once
 #include <cmath>
 
-#include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/particle_force.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
@@ -34,16 +35,13 @@ inline T sor_axis_step(T f, T k, T omega, T kw, T lo_edge, T hi_edge, bool has_l
   return d;
 }
 
-// The sor move of particle q to omega times its local equilibrium, dx = omega F_x / (sum k +
-// wall k_w along x), likewise y (the original code's sum F / sum k; walls counted on their
-// own axis), capped at cap_fraction of its radius; fixed particles stay. Moves q and returns
-// the length of its move [m].
+// The sor move of free particle q under its net force f (particle_force_at's) to omega
+// times its local equilibrium, dx = omega F_x / (sum k + wall k_w along x), likewise y (the
+// original code's sum F / sum k; walls counted on their own axis), capped at cap_fraction of
+// its radius. Moves q and returns the length of its move [m].
 template <class T>
-inline T sor_member_step(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
-                         const WallsT<T>& w, BodyForceT<T> g, index_t q, T omega,
-                         T cap_fraction) {
-  if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
-  const ParticleForce<T> f = particle_force_at(p, b, inc, w, g, q, p.x[q], p.y[q]);
+inline T sor_move(ParticleViewT<T> p, const WallsT<T>& w, index_t q, ParticleForce<T> f,
+                  T omega, T cap_fraction) {
   const T cap = cap_fraction * p.radius[q];
   T dx, dy;
   if (f.kx > T(0) && f.ky > T(0)) {
@@ -66,6 +64,17 @@ inline T sor_member_step(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
   p.x[q] += dx;
   p.y[q] += dy;
   return len;
+}
+
+// The sor move of particle q (sor_move under its net force); fixed particles stay. Returns
+// the length of its move [m].
+template <class T>
+inline T sor_member_step(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+                         const WallsT<T>& w, BodyForceT<T> g, index_t q, T omega,
+                         T cap_fraction) {
+  if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
+  return sor_move(p, w, q, particle_force_at(p, b, inc, w, g, q, p.x[q], p.y[q]), omega,
+                  cap_fraction);
 }
 
 }  // namespace hf

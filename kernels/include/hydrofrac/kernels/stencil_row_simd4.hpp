@@ -20,12 +20,6 @@
 
 namespace hf::simd4 {
 
-using m4 = long long __attribute__((vector_size(32)));  // a lane mask: all ones or zero
-
-inline d4 splat(double v) { return d4{v, v, v, v}; }
-inline bool any(m4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
-inline d4 sqrt(d4 v) { return reinterpret_cast<d4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
-
 // Twelve consecutive values v[0 .. 11] (four particles' interleaved bonds) as their three
 // directions: o0 = v[0, 3, 6, 9], o1 = v[1, 4, 7, 10], o2 = v[2, 5, 8, 11]. Pairs loaded into
 // the halves of three vectors, (0 1 | 6 7), (2 3 | 8 9), (4 5 | 10 11), then one blend or
