@@ -413,11 +413,11 @@ RelaxReport to_report(const RelaxResult& x, RelaxScheme scheme) {
 // Both schemes are the kernel-level drivers of hydrofrac/kernels/relax.hpp on the stores' views.
 ColouringView Mechanics::sor_order() {
   const Colouring& c = colouring();
-  // The wavefront helps one thread (the working set stays in cache); on two it splits the
-  // work into too many small launches (measured: 1.16e7 particles, 802 ms against 501 ms
-  // colour after colour, bench_lattice's sor_sweep on 20 December). Either order gives the
-  // same bits.
-  const index_t block = thread_count() == 1 ? std::max(c.bandwidth, sor_wavefront_block) : 0;
+  // The wavefront keeps the working set in cache: on one thread one front, on two threads
+  // two fronts, one per thread, in 1 + colours launches a sweep (sor_sweep). Colour after
+  // colour streams every array once per colour; it is taken on more than two threads, which
+  // two fronts would leave idle. Every order gives the same bits.
+  const index_t block = thread_count() <= 2 ? std::max(c.bandwidth, sor_wavefront_block) : 0;
   return {c.members.data(), c.first.data(), c.colours, block};
 }
 

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/array_stagger.hpp"
@@ -90,6 +91,37 @@ struct ColouringView {
   index_t block = 0;
 };
 
+// The members of colour k in block blk of c (all of colour k when c.block is 0).
+struct MemberRange {
+  const index_t* first;
+  index_t count;
+};
+inline MemberRange colour_block_members(ColouringView c, index_t n, index_t k, index_t blk) {
+  const index_t* m0 = c.members + c.first[k];
+  const index_t* m1 = c.members + c.first[k + 1];
+  if (c.block > 0 && c.block < n) {
+    const index_t* lo = std::lower_bound(m0, m1, blk * c.block);
+    m1 = std::lower_bound(lo, m1, (blk + 1) * c.block);
+    m0 = lo;
+  }
+  return {m0, static_cast<index_t>(m1 - m0)};
+}
+
+// Stage t of one front of a colour wavefront over blocks: colour k updates its members in
+// block base + dir (t - k) for 0 <= t - k < nb; returns their largest move.
+template <class Space, class T>
+T sor_front_stage(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
+                  BodyForceT<T> g, ColouringView c, T omega, T step_cap, index_t base, index_t dir,
+                  index_t nb, index_t t) {
+  T maxd = 0;
+  for (index_t k = 0; k < c.colours; ++k) {
+    if (t - k < 0 || t - k >= nb) continue;
+    const MemberRange m = colour_block_members(c, p.n, k, base + dir * (t - k));
+    maxd = std::max(maxd, sor_colour_sweep(sp, p, b, inc, w, g, m.first, m.count, omega, step_cap));
+  }
+  return maxd;
+}
+
 // One sor sweep over all colour classes; returns the largest move [m]. With c.block > 0 it
 // runs as a wavefront: at stage t colour k updates its members in block t - k. A particle
 // of colour k in block j then sees its neighbours (all within blocks j-1 .. j+1 when no bond
@@ -97,26 +129,48 @@ struct ColouringView {
 // before k already moved this sweep, colours after k not yet. So the result is the same bits
 // as the plain order; only the working set shrinks to a few blocks, which stay in cache
 // instead of streaming every array once per colour.
+// On two or more threads (Threads) the wavefront runs as two fronts, one thread each: the
+// first over blocks 0 .. h - 1 upwards, the second over blocks nb - 1 .. h downwards (the
+// same argument holds for a front that runs downwards). Their stages are aligned so that the
+// two blocks at the middle, h - 1 and h, take colour k at the same stage: the same colour,
+// which shares no bond. Until then neither front reads a block the other writes, so the
+// fronts run unsynchronised in one launch, and the last stages one launch each. The same bits
+// again.
 template <class Space, class T>
 T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
             BodyForceT<T> g, ColouringView c, T omega, T step_cap) {
-  T maxd = 0;
   const index_t nblocks = c.block > 0 ? (p.n + c.block - 1) / c.block : 1;
-  for (index_t t = 0; t < nblocks + c.colours - 1; ++t) {
-    for (index_t k = 0; k < c.colours; ++k) {
-      const index_t blk = t - k;
-      if (blk < 0 || blk >= nblocks) continue;
-      const index_t* m0 = c.members + c.first[k];
-      const index_t* m1 = c.members + c.first[k + 1];
-      if (nblocks > 1) {
-        const index_t* lo = std::lower_bound(m0, m1, blk * c.block);
-        m1 = std::lower_bound(lo, m1, (blk + 1) * c.block);
-        m0 = lo;
-      }
-      maxd = std::max(maxd, sor_colour_sweep(sp, p, b, inc, w, g, m0,
-                                             static_cast<index_t>(m1 - m0), omega, step_cap));
+  if constexpr (std::is_same_v<Space, Threads>) {
+    if (nblocks >= 2 && !detail::single_thread().load(std::memory_order_relaxed) &&
+        thread_count() >= 2) {
+      // front 0: blocks 0 .. h - 1 up; front 1: blocks nb - 1 down to h. Front f's local stage
+      // is the global stage minus off[f], so that the middle blocks take colour k at the
+      // global stage mid - 1 + k.
+      const index_t h = nblocks / 2, len[2] = {h, nblocks - h};
+      const index_t mid = std::max(len[0], len[1]);
+      const index_t off[2] = {mid - len[0], mid - len[1]};
+      const index_t base[2] = {0, nblocks - 1}, dir[2] = {1, -1};
+      T part[2] = {0, 0};
+      T* const out = part;
+      // Stages [s0, s1) of both fronts, one front per thread.
+      auto stages = [=](index_t s0, index_t s1) {
+        parallel_for(Threads{0}, 2, [=](index_t f) {
+          T m = out[f];
+          for (index_t s = s0; s < s1; ++s)
+            m = std::max(m, sor_front_stage(Serial{}, p, b, inc, w, g, c, omega, step_cap,
+                                            base[f], dir[f], len[f], s - off[f]));
+          out[f] = m;
+        });
+      };
+      stages(0, mid - 1);
+      for (index_t s = mid - 1; s < mid + c.colours - 1; ++s) stages(s, s + 1);
+      return std::max(part[0], part[1]);
     }
   }
+  T maxd = 0;
+  for (index_t t = 0; t < nblocks + c.colours - 1; ++t)
+    maxd = std::max(maxd, sor_front_stage(sp, p, b, inc, w, g, c, omega, step_cap, 0, 1,
+                                          nblocks, t));
   return maxd;
 }
 
