@@ -18,8 +18,8 @@
 
 namespace hf::simd4 {
 
-// Four particles' force sums: springs (fx, fy), then the whole net force; ks the stiffness
-// of the springs acting, kx and ky with the wall contacts (ParticleForce in lanes).
+// Four particles' net force (fx, fy) and stiffness sums (kx, ky: the springs acting plus the
+// wall contacts on that axis): ParticleForce in lanes.
 struct Force4 {
   d4 fx{}, fy{}, kx{}, ky{};
 };
