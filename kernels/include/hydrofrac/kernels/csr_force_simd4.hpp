@@ -140,8 +140,9 @@ inline double sor_csr_members(ParticleViewT<double> p, BondViewT<double> b, Inci
   double acc = sor_member_step(p, b, inc, w, g, members[lo], omega, cap_fraction);
   index_t m = lo + 1;
   for (; m + 4 <= hi; m += 4) {
-    const index_t q[4] = {members[m], members[m + 1], members[m + 2], members[m + 3]};
-    auto lanes = [&](const double* v) { return v ? d4{v[q[0]], v[q[1]], v[q[2]], v[q[3]]} : d4{}; };
+    const index_t q[4] = {opaque(members[m]), opaque(members[m + 1]), opaque(members[m + 2]),
+                          opaque(members[m + 3])};
+    auto lanes = [&](const double* v) { return v ? load_lanes(v, q) : d4{}; };
     const Force4 f = csr_force4(p, b, inc, w, g, q, lanes(p.x), lanes(p.y), lanes(p.radius),
                                 lanes(p.fext_x), lanes(p.fext_y));
     for (int l = 0; l < 4; ++l) {
