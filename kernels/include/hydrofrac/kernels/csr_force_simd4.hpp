@@ -10,6 +10,7 @@
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/particle_force.hpp"
 #include "hydrofrac/kernels/simd4.hpp"
+#include "hydrofrac/kernels/sor_move_simd4.hpp"
 #include "hydrofrac/kernels/sor_step.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
@@ -26,7 +27,7 @@ struct Force4 {
 
 // particle_force_at for the four particles q[0 .. 3] at (xq, yq) (xq[l] = p.x[q[l]]), whose
 // radii are r, and external forces ex, ey (zero when p has none).
-inline Force4 csr_force4(const ParticleViewT<double>& p, const BondViewT<double>& b,
+[[gnu::always_inline]] inline Force4 csr_force4(const ParticleViewT<double>& p, const BondViewT<double>& b,
                          IncidenceView inc, const WallsT<double>& w, BodyForceT<double> g,
                          const index_t (&q)[4], d4 xq, d4 yq, d4 r, d4 ex, d4 ey) {
   index_t c0[4], deg[4];
@@ -131,7 +132,9 @@ inline void csr_forces_range(ParticleViewT<double> p, BondViewT<double> b, Incid
 }
 
 // sor_member_step on members[lo .. hi) of one colour class, in order, four members' forces
-// at a time; returns their move lengths folded left from the first (parallel_reduce's fold).
+// and moves at a time (a lane in which sor_move takes a branch the lanes do not, free flight
+// or a stop at a wall, calls sor_move itself); returns their move lengths folded left from
+// the first (parallel_reduce's fold).
 inline double sor_csr_members(ParticleViewT<double> p, BondViewT<double> b, IncidenceView inc,
                               const WallsT<double>& w, BodyForceT<double> g,
                               const index_t* members, index_t lo, index_t hi, double omega,
@@ -143,15 +146,24 @@ inline double sor_csr_members(ParticleViewT<double> p, BondViewT<double> b, Inci
     const index_t q[4] = {opaque(members[m]), opaque(members[m + 1]), opaque(members[m + 2]),
                           opaque(members[m + 3])};
     auto lanes = [&](const double* v) { return v ? load_lanes(v, q) : d4{}; };
-    const Force4 f = csr_force4(p, b, inc, w, g, q, lanes(p.x), lanes(p.y), lanes(p.radius),
-                                lanes(p.fext_x), lanes(p.fext_y));
+    const d4 xq = lanes(p.x), yq = lanes(p.y), r = lanes(p.radius);
+    const Force4 f = csr_force4(p, b, inc, w, g, q, xq, yq, r, lanes(p.fext_x), lanes(p.fext_y));
+    d4 dx, dy, len;
+    const m4 other =
+        sor_move4(f.fx, f.fy, f.kx, f.ky, xq, yq, r, w, omega, cap_fraction, dx, dy, len);
     for (int l = 0; l < 4; ++l) {
-      const bool fixed = p.flags && (p.flags[q[l]] & particle_fixed);
-      const double len =
-          fixed ? 0.0
-                : sor_move(p, w, q[l], ParticleForce<double>{f.fx[l], f.fy[l], f.kx[l], f.ky[l]},
+      double moved = 0;  // fixed members stay
+      if (!(p.flags && (p.flags[q[l]] & particle_fixed))) {
+        if (other[l]) {
+          moved = sor_move(p, w, q[l], ParticleForce<double>{f.fx[l], f.fy[l], f.kx[l], f.ky[l]},
                            omega, cap_fraction);
-      acc = MaxJoin{}(acc, len);
+        } else {
+          p.x[q[l]] = xq[l] + dx[l];
+          p.y[q[l]] = yq[l] + dy[l];
+          moved = len[l];
+        }
+      }
+      acc = MaxJoin{}(acc, moved);
     }
   }
   for (; m < hi; ++m)

@@ -14,6 +14,7 @@
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/lattice_stencil.hpp"
 #include "hydrofrac/kernels/simd4.hpp"
+#include "hydrofrac/kernels/sor_move_simd4.hpp"
 #include "hydrofrac/kernels/sor_step.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
@@ -126,45 +127,20 @@ template <int V>
     }
   }
   if (any(fail)) return false;
-  d4 dx[V], dy[V];
+  d4 dx[V], dy[V], len[V];
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
     fx[v] += splat(g.fx);
     fy[v] += splat(g.fy);
     if (p.fext_x) fx[v] += gather(p.fext_x + q + 12 * v, 3);
     if (p.fext_y) fy[v] += gather(p.fext_y + q + 12 * v, 3);
-    const d4 om = splat(omega);
-    dx[v] = om * fx[v] / ks[v];  // sor_axis_step without a wall in reach
-    dy[v] = om * fy[v] / ks[v];
-    if (w.active) {
-      auto into = [&](unsigned lo_bit, double lo_wall, unsigned hi_bit, double hi_wall, d4 c,
-                      d4 d) {
-        if (w.active & hi_bit) {
-          const d4 gap = splat(hi_wall) - (c + r[v]);
-          fail |= (d > d4{}) & (gap >= d4{}) & (d > gap);
-        }
-        if (w.active & lo_bit) {
-          const d4 gap = (c - r[v]) - splat(lo_wall);
-          fail |= (d < d4{}) & (gap >= d4{}) & (-d > gap);
-        }
-      };
-      into(wall_left, w.left, wall_right, w.right, xq[v], dx[v]);
-      into(wall_bottom, w.bottom, wall_top, w.top, yq[v], dy[v]);
-    }
+    fail |= sor_move4(fx[v], fy[v], ks[v], ks[v], xq[v], yq[v], r[v], w, omega, cap_fraction,
+                      dx[v], dy[v], len[v]);
   }
-  if (w.active && any(fail)) return false;
+  if (any(fail)) return false;
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
     const index_t o = q + 12 * v;
-    const d4 cap = splat(cap_fraction) * r[v];
-    d4 len = simd4::sqrt(dx[v] * dx[v] + dy[v] * dy[v]);
-    const m4 over = len > cap;
-    if (any(over)) {
-      const d4 ratio = cap / len;
-      dx[v] = over ? dx[v] * ratio : dx[v];
-      dy[v] = over ? dy[v] * ratio : dy[v];
-      len = over ? cap : len;
-    }
     d4 nxq = xq[v] + dx[v], nyq = yq[v] + dy[v];
     if (p.flags &&
         ((p.flags[o] | p.flags[o + 3] | p.flags[o + 6] | p.flags[o + 9]) & particle_fixed)) {
@@ -174,11 +150,11 @@ template <int V>
                         p.flags[o + 9] & particle_fixed ? -1 : 0};
       nxq = fixed ? xq[v] : nxq;
       nyq = fixed ? yq[v] : nyq;
-      len = fixed ? d4{} : len;
+      len[v] = fixed ? d4{} : len[v];
     }
     scatter(p.x + o, 3, nxq);
     scatter(p.y + o, 3, nyq);
-    moved[v] = len;
+    moved[v] = len[v];
   }
   return true;
 }
