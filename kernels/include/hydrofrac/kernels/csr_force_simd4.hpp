@@ -13,6 +13,7 @@
 #include "hydrofrac/kernels/sor_move_simd4.hpp"
 #include "hydrofrac/kernels/sor_step.hpp"
 #include "hydrofrac/kernels/views.hpp"
+#include "hydrofrac/kernels/wall_force_simd4.hpp"
 
 #if HF_SIMD4
 #include <algorithm>
@@ -89,21 +90,7 @@ struct Force4 {
   }
   // finish_particle_force in lanes
   Force4 out{fx, fy, ks, ks};
-  if (w.active) {
-    const d4 wk = splat(w.k);
-    auto wall = [&](unsigned bit, d4 depth, d4& f, d4& kf, bool push)
-                    __attribute__((always_inline)) {
-      if (!(w.active & bit)) return;
-      const m4 touch = depth > d4{};
-      if (!any(touch)) return;
-      f = touch ? (push ? f + wk * depth : f - wk * depth) : f;
-      kf = touch ? kf + wk : kf;
-    };
-    wall(wall_left, splat(w.left) - (xq - r), out.fx, out.kx, true);
-    wall(wall_right, (xq + r) - splat(w.right), out.fx, out.kx, false);
-    wall(wall_bottom, splat(w.bottom) - (yq - r), out.fy, out.ky, true);
-    wall(wall_top, (yq + r) - splat(w.top), out.fy, out.ky, false);
-  }
+  if (w.active) add_wall_force4(w, xq, yq, r, out.fx, out.fy, &out.kx, &out.ky);
   out.fx += splat(g.fx);
   out.fy += splat(g.fy);
   if (p.fext_x) out.fx += ex;

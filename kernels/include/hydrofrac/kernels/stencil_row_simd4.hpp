@@ -11,6 +11,7 @@
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
+#include "hydrofrac/kernels/wall_force_simd4.hpp"
 
 #if HF_SIMD4
 #include <immintrin.h>
@@ -125,18 +126,7 @@ inline void stencil_row_blocks(ParticleViewT<double> p, BondViewT<double> b, ind
     fy += ca * (load(yu + c) - yq);
     fx += cb * (load(xu + c + 1) - xq);
     fy += cb * (load(yu + c + 1) - yq);
-    if (wl.active) {
-      const d4 r = load(rad + c), wk = splat(wl.k);
-      auto wall = [&](unsigned bit, d4 depth, d4& f, bool push) __attribute__((always_inline)) {
-        if (!(wl.active & bit)) return;
-        const m4 touch = depth > d4{};
-        if (any(touch)) f = touch ? (push ? f + wk * depth : f - wk * depth) : f;
-      };
-      wall(wall_left, splat(wl.left) - (xq - r), fx, true);
-      wall(wall_right, (xq + r) - splat(wl.right), fx, false);
-      wall(wall_bottom, splat(wl.bottom) - (yq - r), fy, true);
-      wall(wall_top, (yq + r) - splat(wl.top), fy, false);
-    }
+    if (wl.active) add_wall_force4(wl, xq, yq, load(rad + c), fx, fy);
     fx += gx;
     fy += gy;
     if (ex) fx += load(ex + c);
