@@ -28,9 +28,11 @@ struct Force4 {
 
 // particle_force_at for the four particles q[0 .. 3] at (xq, yq) (xq[l] = p.x[q[l]]), whose
 // radii are r, and external forces ex, ey (zero when p has none).
-[[gnu::always_inline]] inline Force4 csr_force4(const ParticleViewT<double>& p, const BondViewT<double>& b,
-                         IncidenceView inc, const WallsT<double>& w, BodyForceT<double> g,
-                         const index_t (&q)[4], d4 xq, d4 yq, d4 r, d4 ex, d4 ey) {
+[[gnu::always_inline]] inline Force4 csr_force4(const ParticleViewT<double>& p,
+                                                const BondViewT<double>& b, IncidenceView inc,
+                                                const WallsT<double>& w, BodyForceT<double> g,
+                                                const index_t (&q)[4], d4 xq, d4 yq, d4 r,
+                                                d4 ex, d4 ey) {
   index_t c0[4], deg[4];
 #pragma GCC unroll 4
   for (int l = 0; l < 4; ++l) {

@@ -117,7 +117,6 @@ template <int V>
   d4 r[V];
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
-    fail |= ~(ks[v] > d4{});  // no spring acting: free flight
     r[v] = gather(p.radius + q + 12 * v, 3);
     if (w.active) {  // add_wall_force adds nothing: no lane touches a wall
       if (w.active & wall_left) fail |= splat(w.left) - (xq[v] - r[v]) > d4{};
@@ -134,6 +133,7 @@ template <int V>
     fy[v] += splat(g.fy);
     if (p.fext_x) fx[v] += gather(p.fext_x + q + 12 * v, 3);
     if (p.fext_y) fy[v] += gather(p.fext_y + q + 12 * v, 3);
+    // no spring acting (free flight) or a step into a wall: sor_member_step's other branches
     fail |= sor_move4(fx[v], fy[v], ks[v], ks[v], xq[v], yq[v], r[v], w, omega, cap_fraction,
                       dx[v], dy[v], len[v]);
   }

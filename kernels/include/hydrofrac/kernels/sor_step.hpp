@@ -2,7 +2,7 @@
 // times its local equilibrium, dx = omega sum F / sum k, walls taken exactly, capped at a
 // fraction of its radius. sor_colour_sweep (relax_kernels.hpp) runs it over a colour class;
 // sor_stencil_simd4.hpp runs it four members at a time on the perfect lattice, and
-// csr_force_simd4.hpp four members' forces at a time on any bond list: the same bits.
+// csr_force_simd4.hpp on any bond list, both moving them by sor_move_simd4.hpp: the same bits.
 #pragma once
 #include <cmath>
 
