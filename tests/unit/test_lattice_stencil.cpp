@@ -106,15 +106,16 @@ void expect_same_bits(const Forces<T>& a, const Forces<T>& b, const char* what) 
   EXPECT_EQ(bits(a.md_no_d.dot), bits(b.md_no_d.dot)) << what;
 }
 
-// The two-pass CSR form (the reference) or the stencil pass, with and without a direction d.
-template <class Space, class T>
+// The two-pass CSR form (the reference) or the stencil pass (its vectors `lanes` wide), with
+// and without a direction d.
+template <int lanes = simd4::widest_lanes, class Space, class T>
 Forces<T> forces(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                  const WallsT<T>& w, const BodyForceT<T>& g, const std::vector<T>& dx,
                  const std::vector<T>& dy, bool stencil) {
   std::vector<T> scale(b.n);
   Forces<T> f;
   auto eval = [&](const T* ddx, const T* ddy) {
-    if (stencil) return stencil_forces_max_dot(sp, p, b, inc, w, g, ddx, ddy);
+    if (stencil) return stencil_forces_max_dot<lanes>(sp, p, b, inc, w, g, ddx, ddy);
     bond_forces(sp, p, b, scale.data());
     return gather_bond_forces_max_dot(sp, p, b, inc, scale.data(), w, g, ddx, ddy);
   };
@@ -139,6 +140,10 @@ void check_stencil_matches_csr(Lattice& L, std::uint64_t seed, real wall_depth =
   const BondView b = L.bonds.view();
   const Forces<real> ref = forces(Serial{}, p, b, csr, w, g, dx, dy, false);
   expect_same_bits(forces(Serial{}, p, b, inc, w, g, dx, dy, true), ref, "Serial");
+  // the narrower vectors too, where the target has eight lanes (the scalar rows where none)
+  if constexpr (simd4::widest_lanes == 8)
+    expect_same_bits(forces<4>(Serial{}, p, b, inc, w, g, dx, dy, true), ref, "4 lanes");
+  expect_same_bits(forces<1>(Serial{}, p, b, inc, w, g, dx, dy, true), ref, "scalar rows");
   for (int threads : {1, 2}) {
     set_thread_count(threads);
     expect_same_bits(forces(Threads{0}, p, b, inc, w, g, dx, dy, true), ref,
@@ -219,11 +224,12 @@ TEST(LatticeStencil, SameBitsAsTheTwoPassCsrForm) {
 }
 
 // The vector rows (stencil_row_simd4.hpp: double, where the target has AVX) skip the selects
-// of broken bonds and of each wall for four particles none of which has one: here walls three
-// spacings deep into the bulk and bonds broken 1 in 300, so that blocks of four with and
-// without each occur, and row lengths giving every remainder of the blocks.
+// of broken bonds and of each wall for a vector of particles none of which has one: here walls
+// three spacings deep into the bulk and bonds broken 1 in 300, so that blocks of four or eight
+// with and without each occur, and row lengths giving every remainder of the blocks (of
+// four and of eight lanes).
 TEST(LatticeStencil, SameBitsWithWallsInTheBulkAndFewBrokenBonds) {
-  for (index_t nx : {40, 41, 42, 43, 300}) {
+  for (index_t nx : {40, 41, 42, 43, 44, 45, 46, 47, 300}) {
     SCOPED_TRACE(testing::Message() << "nx " << nx);
     Lattice L = random_lattice(nx, 37, 500 + nx, 300);
     check_stencil_matches_csr(L, 600 + nx, 2.9);
@@ -292,7 +298,7 @@ TEST(LatticeStencil, SameBitsWithRowZeroShifted) {
 struct SorRun {
   std::vector<real> x, y, maxd;
 };
-template <class Space>
+template <int lanes = simd4::sor_lanes, class Space>
 SorRun sor_sweeps(Space sp, const Lattice& L0, IncidenceView inc, const Colouring& c,
                   index_t block, const Walls& w, real cap) {
   Lattice L = L0;
@@ -300,7 +306,8 @@ SorRun sor_sweeps(Space sp, const Lattice& L0, IncidenceView inc, const Colourin
   const ColouringView cv{c.members.data(), c.first.data(), c.colours, block};
   SorRun r;
   for (int k = 0; k < 3; ++k)
-    r.maxd.push_back(sor_sweep(sp, p, L.bonds.view(), inc, w, BodyForce{1e-5, -2e-4}, cv, 1.1, cap));
+    r.maxd.push_back(
+        sor_sweep<lanes>(sp, p, L.bonds.view(), inc, w, BodyForce{1e-5, -2e-4}, cv, 1.1, cap));
   r.x.assign(p.x, p.x + p.n);
   r.y.assign(p.y, p.y + p.n);
   return r;
@@ -368,6 +375,10 @@ void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
   expect_same(sor_sweeps(Serial{}, L, csr, c, 0, w, cap), "CSR, Serial");
   expect_same(sor_sweeps(Serial{}, L, inc, c, 0, w, cap), "Serial");
   expect_same(sor_sweeps(Serial{}, L, inc, c, wavefront, w, cap), "Serial, wavefront");
+  // the other widths: eight lanes where the target has them, and member by member
+  if constexpr (simd4::widest_lanes == 8)
+    expect_same(sor_sweeps<8>(Serial{}, L, inc, c, 0, w, cap), "Serial, 8 lanes");
+  expect_same(sor_sweeps<1>(Serial{}, L, inc, c, 0, w, cap), "Serial, member by member");
   for (int threads : {1, 2}) {
     set_thread_count(threads);
     expect_same(sor_sweeps(Threads{0}, L, inc, c, 0, w, cap),

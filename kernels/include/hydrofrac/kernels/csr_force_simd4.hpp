@@ -92,7 +92,7 @@ struct Force4 {
   }
   // finish_particle_force in lanes
   Force4 out{fx, fy, ks, ks};
-  if (w.active) add_wall_force4(w, xq, yq, r, out.fx, out.fy, &out.kx, &out.ky);
+  if (w.active) add_wall_force_lanes(w, xq, yq, r, out.fx, out.fy, &out.kx, &out.ky);
   out.fx += splat(g.fx);
   out.fy += splat(g.fy);
   if (p.fext_x) out.fx += ex;
@@ -139,7 +139,7 @@ inline double sor_csr_members(ParticleViewT<double> p, BondViewT<double> b, Inci
     const Force4 f = csr_force4(p, b, inc, w, g, q, xq, yq, r, lanes(p.fext_x), lanes(p.fext_y));
     d4 dx, dy, len;
     const m4 other =
-        sor_move4(f.fx, f.fy, f.kx, f.ky, xq, yq, r, w, omega, cap_fraction, dx, dy, len);
+        sor_move_lanes(f.fx, f.fy, f.kx, f.ky, xq, yq, r, w, omega, cap_fraction, dx, dy, len);
     for (int l = 0; l < 4; ++l) {
       double moved = 0;  // fixed members stay
       if (!(p.flags && (p.flags[q[l]] & particle_fixed))) {

@@ -133,7 +133,8 @@ inline void stencil_gather(ParticleViewT<T> p, LatticeStencil st, const WallsT<T
 
 // Bulk rows j0 .. j1 - 1 (0 < j0, j1 < ny), columns 2 .. nx - 3, tile by tile: each row's
 // own scales, computed once, serve its gather and then, as the row below, the next row's.
-template <class T>
+// `lanes`: the vectors' width where T is double and the target has vectors (simd4.hpp).
+template <int lanes, class T>
 inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st,
                                 const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
   constexpr index_t n = stencil_tile + 2;
@@ -150,21 +151,24 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
       T* const sb = tile[cur][2];
       index_t done = 0;  // particles c0 .. c0 + done - 1 have their scales (and forces)
 #if HF_SIMD4
-      if constexpr (std::is_same_v<T, double>) {
-        // particle c0's scales, then particles c0 + 1 .. c0 + 4 nb in vector blocks
-        const index_t nb = (m - 2) / 4;
+      if constexpr (std::is_same_v<T, double> && lanes > 1) {
+        // particle c0's scales, then particles c0 + 1 .. c0 + W nb in vector blocks of W lanes
+        using D = simd4::dvec<lanes>;
+        constexpr index_t W = lanes;
+        const index_t nb = (m - 2) / W;
         if (nb > 0) {
           const index_t s = row_shift(st, r), e1 = row_first_bond(st, r) + 2 + s + 3 * c0;
           stencil_own_scales(p, b, st, r, c0, 1, bf, se, sa, sb);
           auto blocks = [&](auto with_forces) {
-            simd4::stencil_row_blocks<with_forces(), n>(p, b, st.nx, s, r * st.nx + c0, e1, nb,
-                                                        w, g, tile[below][0], tile[cur][0]);
+            simd4::stencil_row_blocks<D, with_forces(), n>(p, b, st.nx, s, r * st.nx + c0, e1,
+                                                           nb, w, g, tile[below][0],
+                                                           tile[cur][0]);
           };
           if (forces)
             blocks(std::true_type{});
           else
             blocks(std::false_type{});
-          done = 4 * nb + 1;
+          done = W * nb + 1;
         }
       }
 #endif
@@ -196,8 +200,8 @@ inline T free_max_range(ParticleViewT<T> p, index_t q0, index_t q1) {
 // Net force into p.fx, p.fy on rows j0 .. j1 - 1 of the lattice inc.lattice (nx > 0): the
 // stencil in the bulk, the CSR gather (each bond's scale computed on the spot) on the bottom
 // and top rows and the two columns at either end of the others. The same bits as
-// bond_forces + gather_bond_forces.
-template <class T>
+// bond_forces + gather_bond_forces. `lanes`: as stencil_bulk_forces.
+template <int lanes = simd4::widest_lanes, class T>
 inline void stencil_rows_forces(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                 const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
   const LatticeStencil st = inc.lattice;
@@ -217,23 +221,26 @@ inline void stencil_rows_forces(ParticleViewT<T> p, BondViewT<T> b, IncidenceVie
     }
   }
   const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);
-  if (bulk_columns && b0 < b1) stencil_bulk_forces(p, b, st, w, g, b0, b1);
+  if (bulk_columns && b0 < b1) stencil_bulk_forces<lanes>(p, b, st, w, g, b0, b1);
 }
 
 // stencil_rows_forces on the whole lattice, groups of stencil_rows rows in parallel.
-template <class Space, class T>
+template <int lanes = simd4::widest_lanes, class Space, class T>
 void stencil_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                     WallsT<T> w, BodyForceT<T> g) {
   parallel_for_rows(s, Extent2{inc.lattice.nx, inc.lattice.ny}, stencil_rows,
-                    [=](index_t j0, index_t j1) { stencil_rows_forces(p, b, inc, w, g, j0, j1); });
+                    [=](index_t j0, index_t j1) {
+                      stencil_rows_forces<lanes>(p, b, inc, w, g, j0, j1);
+                    });
 }
 
 // gather_bond_forces_max_dot's result (p.fx, p.fy <- net force; returns max |F| over free
 // particles and F . d, d may be null) on the lattice inc.lattice (inc.lattice.nx > 0). Without
 // d the maximum is taken group by group in the force pass, while the group's forces are in
 // cache (the same value: a maximum does not depend on the order); with d, F . d is summed
-// after the pass in parallel_reduce's fixed blocks, for its bits.
-template <class Space, class T>
+// after the pass in parallel_reduce's fixed blocks, for its bits. `lanes`: as
+// stencil_bulk_forces.
+template <int lanes = simd4::widest_lanes, class Space, class T>
 MaxDot<T> stencil_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                  WallsT<T> w, BodyForceT<T> g, const T* dx, const T* dy) {
   const LatticeStencil st = inc.lattice;
@@ -241,13 +248,13 @@ MaxDot<T> stencil_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, In
     const T max = parallel_reduce_rows(
         s, Extent2{st.nx, st.ny}, stencil_rows,
         [=](index_t j0, index_t j1) {
-          stencil_rows_forces(p, b, inc, w, g, j0, j1);
+          stencil_rows_forces<lanes>(p, b, inc, w, g, j0, j1);
           return free_max_range(p, j0 * st.nx, j1 * st.nx);
         },
         T(0), MaxJoin{});
     return MaxDot<T>{max, T(0)};
   }
-  stencil_forces(s, p, b, inc, w, g);
+  stencil_forces<lanes>(s, p, b, inc, w, g);
   return parallel_reduce(
       s, p.n, [=](index_t q) { return free_max_dot(p, dx, dy, q); }, MaxDot<T>{}, MaxDotJoin{});
 }

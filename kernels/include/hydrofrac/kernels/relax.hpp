@@ -108,8 +108,9 @@ inline MemberRange colour_block_members(ColouringView c, index_t n, index_t k, i
 }
 
 // Stage t of one front of a colour wavefront over blocks: colour k updates its members in
-// block base + dir (t - k) for 0 <= t - k < nb; returns their largest move.
-template <class Space, class T>
+// block base + dir (t - k) for 0 <= t - k < nb; returns their largest move. `lanes`: as
+// sor_colour_sweep.
+template <int lanes, class Space, class T>
 T sor_front_stage(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
                   BodyForceT<T> g, ColouringView c, T omega, T step_cap, index_t base, index_t dir,
                   index_t nb, index_t t) {
@@ -117,7 +118,8 @@ T sor_front_stage(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
   for (index_t k = 0; k < c.colours; ++k) {
     if (t - k < 0 || t - k >= nb) continue;
     const MemberRange m = colour_block_members(c, p.n, k, base + dir * (t - k));
-    maxd = std::max(maxd, sor_colour_sweep(sp, p, b, inc, w, g, m.first, m.count, omega, step_cap));
+    maxd = std::max(maxd, sor_colour_sweep<lanes>(sp, p, b, inc, w, g, m.first, m.count, omega,
+                                                   step_cap));
   }
   return maxd;
 }
@@ -135,8 +137,8 @@ T sor_front_stage(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
 // two blocks at the middle, h - 1 and h, take colour k at the same stage: the same colour,
 // which shares no bond. Until then neither front reads a block the other writes, so the
 // fronts run unsynchronised in one launch, and the last stages one launch each. The same bits
-// again.
-template <class Space, class T>
+// again. `lanes`: as sor_colour_sweep.
+template <int lanes = simd4::sor_lanes, class Space, class T>
 T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
             BodyForceT<T> g, ColouringView c, T omega, T step_cap) {
   const index_t nblocks = c.block > 0 ? (p.n + c.block - 1) / c.block : 1;
@@ -157,8 +159,9 @@ T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, Wal
         parallel_for(Threads{0}, 2, [=](index_t f) {
           T m = out[f];
           for (index_t s = s0; s < s1; ++s)
-            m = std::max(m, sor_front_stage(Serial{}, p, b, inc, w, g, c, omega, step_cap,
-                                            base[f], dir[f], len[f], s - off[f]));
+            m = std::max(m, sor_front_stage<lanes>(Serial{}, p, b, inc, w, g, c, omega,
+                                                   step_cap, base[f], dir[f], len[f],
+                                                   s - off[f]));
           out[f] = m;
         });
       };
@@ -169,8 +172,8 @@ T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, Wal
   }
   T maxd = 0;
   for (index_t t = 0; t < nblocks + c.colours - 1; ++t)
-    maxd = std::max(maxd, sor_front_stage(sp, p, b, inc, w, g, c, omega, step_cap, 0, 1,
-                                          nblocks, t));
+    maxd = std::max(maxd, sor_front_stage<lanes>(sp, p, b, inc, w, g, c, omega, step_cap, 0, 1,
+                                                 nblocks, t));
   return maxd;
 }
 

@@ -18,21 +18,21 @@ namespace hf {
 
 // One Gauss-Seidel pass over the `count` particles members[0..count) (sor_member_step on
 // each). Returns the largest displacement length [m]. On a perfect lattice (inc.lattice.nx
-// > 0), in double where the target has AVX, runs of four members three columns apart in a
-// bulk row (a colour class of the triangular lattice's 3-colouring) move in four-lane
-// vectors (sor_stencil_simd4.hpp); on any other bond list four members' forces are taken at
-// a time (csr_force_simd4.hpp): the same bits.
-template <class Space, class T>
+// > 0), in double where the target has AVX, runs of members three columns apart in a bulk
+// row (a colour class of the triangular lattice's 3-colouring) move in vectors of `lanes`
+// lanes (sor_stencil_simd4.hpp; lanes = 1: member by member); on any other bond list four
+// members' forces are taken at a time (csr_force_simd4.hpp): the same bits.
+template <int lanes = simd4::sor_lanes, class Space, class T>
 T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
                    BodyForceT<T> g, const index_t* members, index_t count, T omega, T cap_fraction) {
 #if HF_SIMD4
-  if constexpr (std::is_same_v<T, double>) {
+  if constexpr (std::is_same_v<T, double> && lanes > 1) {
     if (inc.lattice.nx > 0)
       return parallel_reduce_blocks(
           s, count,
           [=](index_t lo, index_t hi) {
-            return simd4::sor_stencil_members(p, b, inc, w, g, members, lo, hi, omega,
-                                              cap_fraction);
+            return simd4::sor_stencil_members<lanes>(p, b, inc, w, g, members, lo, hi, omega,
+                                                     cap_fraction);
           },
           T(0), MaxJoin{});
     return parallel_reduce_blocks(

@@ -8,8 +8,14 @@
 // them.
 // Elsewhere (other compilers, targets without AVX) HF_SIMD4 is 0 and the users take their
 // scalar code.
+// Where the target also has AVX-512 (HF_SIMD8), eight-lane vectors d8 as well: kernels
+// written for any width (a vector type D and the helpers below that take it) run eight lanes
+// there by default (widest_lanes). On the Zen 5 VM of 22 December a zmm
+// square root or division issued as often as a ymm one, so eight lanes halve the divider's
+// time per lane (docs/performance-log.md).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 
 #include "hydrofrac/exec/types.hpp"
 
@@ -19,11 +25,25 @@
 #define HF_SIMD4 0
 #endif
 
+#if HF_SIMD4 && defined(__AVX512F__)
+#define HF_SIMD8 1
+#else
+#define HF_SIMD8 0
+#endif
+
 #if HF_SIMD4
 #include <immintrin.h>
 #endif
 
 namespace hf::simd4 {
+
+// The most double lanes a vector of the target holds (1: no vectors, the scalar code). The
+// kernels written for any width take their width as a template parameter defaulting to this,
+// so that the tests can run the narrower ones too.
+inline constexpr int widest_lanes = HF_SIMD8 ? 8 : HF_SIMD4 ? 4 : 1;
+// The sor sweep's default (sor_stencil_simd4.hpp): four lanes, or none. Eight were faster in
+// cache but slower at 10^6 particles and more (the Zen 5 VM, 22 December; the log).
+inline constexpr int sor_lanes = HF_SIMD4 ? 4 : 1;
 
 #if HF_SIMD4
 using d4 = double __attribute__((vector_size(32)));
@@ -33,16 +53,110 @@ inline d4 splat(double v) { return d4{v, v, v, v}; }
 inline bool any(m4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
 inline d4 sqrt(d4 v) { return reinterpret_cast<d4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
 
-inline d4 load(const double* p) {
-  d4 v;
+#if HF_SIMD8
+using d8 = double __attribute__((vector_size(64)));
+using m8 = long long __attribute__((vector_size(64)));
+inline bool any(m8 m) {
+  const __m512i v = reinterpret_cast<__m512i>(m);
+  return _mm512_test_epi64_mask(v, v) != 0;
+}
+inline d8 sqrt(d8 v) { return reinterpret_cast<d8>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(v))); }
+#endif
+
+// The vector type of W double lanes (W = 4, or 8 where HF_SIMD8).
+template <int W>
+struct lanes_type {
+  static_assert(W == 4, "vectors of 4 double lanes, or of 8 where HF_SIMD8");
+  using type = d4;
+};
+#if HF_SIMD8
+template <>
+struct lanes_type<8> {
+  using type = d8;
+};
+#endif
+template <int W>
+using dvec = typename lanes_type<W>::type;
+
+// For a vector type D of either width: its lanes, its mask type, a value in every lane, and
+// W consecutive values.
+template <class D>
+inline constexpr int lanes = sizeof(D) / sizeof(double);
+template <class D>
+struct mask_type {
+  using type = m4;
+};
+#if HF_SIMD8
+template <>
+struct mask_type<d8> {
+  using type = m8;
+};
+#endif
+template <class D>
+using mask_of = typename mask_type<D>::type;
+template <class D>
+inline D splat_as(double v) {
+  D r;
+  for (int l = 0; l < lanes<D>; ++l) r[l] = v;
+  return r;
+}
+template <class D = d4>
+inline D load(const double* p) {
+#if HF_SIMD8
+  if constexpr (sizeof(D) == 64) {
+    const __m512d v = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p)),
+                                         _mm256_loadu_pd(p + 4), 1);
+    return reinterpret_cast<D>(v);
+  }
+#endif
+  D v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(double* p, d4 v) { __builtin_memcpy(p, &v, sizeof v); }
+template <class D>
+inline void store(double* p, D v) {
+#if HF_SIMD8
+  if constexpr (sizeof(D) == 64) {
+    const __m512d u = reinterpret_cast<__m512d>(v);
+    _mm256_storeu_pd(p, _mm512_castpd512_pd256(u));
+    _mm256_storeu_pd(p + 4, _mm512_extractf64x4_pd(u, 1));
+    return;
+  }
+#endif
+  __builtin_memcpy(p, &v, sizeof v);
+}
+// Whether any of the n bytes from p (n a multiple of 4) is not zero.
+template <int n>
+inline bool any_byte(const unsigned char* p) {
+  std::uint64_t a = 0;
+  for (int i = 0; i + 8 <= n; i += 8) {
+    std::uint64_t v;
+    __builtin_memcpy(&v, p + i, 8);
+    a |= v;
+  }
+  if constexpr (n % 8 == 4) {
+    std::uint32_t v;
+    __builtin_memcpy(&v, p + n - 4, 4);
+    a |= v;
+  }
+  return a != 0;
+}
+// {prev's last lane, cur's lanes 0 .. W - 2}: each lane's left neighbour in a run of blocks.
+inline d4 shift_in(d4 prev, d4 cur) { return __builtin_shufflevector(prev, cur, 3, 4, 5, 6); }
+#if HF_SIMD8
+inline d8 shift_in(d8 prev, d8 cur) {
+  return __builtin_shufflevector(prev, cur, 7, 8, 9, 10, 11, 12, 13, 14);
+}
+// Lanes 0 .. 3 of lo, then those of hi.
+inline d8 concat(d4 lo, d4 hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
+#endif
 
-// Lanes from four separate places (the ragged end of a block).
-inline d4 gather(const double* p, std::ptrdiff_t stride) {
-  return d4{p[0], p[stride], p[2 * stride], p[3 * stride]};
+// Lanes from separate places (the ragged end of a block): lane l is p[l stride].
+template <class D = d4>
+inline D gather(const double* p, std::ptrdiff_t stride) {
+  D v;
+  for (int l = 0; l < lanes<D>; ++l) v[l] = p[l * stride];
+  return v;
 }
 // Lanes p[i[0]], .., p[i[3]] by four scalar loads, and an index the compiler must take as
 // it is. GCC's vectoriser otherwise turns such lanes, and the index loads before them, into
@@ -57,11 +171,9 @@ inline index_t opaque(index_t v) {
   __asm__("" : "+r"(v));
   return v;
 }
-inline void scatter(double* p, std::ptrdiff_t stride, d4 v) {
-  p[0] = v[0];
-  p[stride] = v[1];
-  p[2 * stride] = v[2];
-  p[3 * stride] = v[3];
+template <class D>
+inline void scatter(double* p, std::ptrdiff_t stride, D v) {
+  for (int l = 0; l < lanes<D>; ++l) p[l * stride] = v[l];
 }
 
 // In place: rows a, b, c, d become the columns (a[i] <- old row i's element 0, ...).

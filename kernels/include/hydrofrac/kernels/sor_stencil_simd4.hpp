@@ -10,6 +10,10 @@
 // would step into one, or has no spring acting takes sor_member_step instead, as do the
 // members outside the bulk and those no run covers. The whole sor sweep: 1.9-2.2x faster
 // than sor_member_step alone (docs/performance-log.md).
+// Written for any width W (four lanes, or eight where the target has AVX-512: runs of 3 W
+// columns). The sweep takes four by default (simd4::sor_lanes): on the Zen 5 VM of 22
+// December eight lanes were 1.15x faster at 11 500 particles but 0.88-0.95x at 1.16 10^6 and
+// 1.16 10^7 (runs of one or two eight-lane vectors alike); the unit tests run both.
 #pragma once
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/lattice_stencil.hpp"
@@ -34,22 +38,35 @@ inline void every_ninth_pair(const double* v, d4& lo, d4& hi) {
   lo = reinterpret_cast<d4>(_mm256_unpacklo_pd(m0, m1));
   hi = reinterpret_cast<d4>(_mm256_unpackhi_pd(m0, m1));
 }
+#if HF_SIMD8
+// The same for eight members: lanes v[9 l] (lo) and v[9 l + 1] (hi), l = 0 .. 7.
+inline void every_ninth_pair(const double* v, d8& lo, d8& hi) {
+  d4 lo0, hi0, lo1, hi1;
+  every_ninth_pair(v, lo0, hi0);
+  every_ninth_pair(v + 36, lo1, hi1);
+  lo = concat(lo0, lo1);
+  hi = concat(hi0, hi1);
+}
+#endif
 
-// sor_member_step of the 4 V members q + 3 l, l = 0 .. 4 V - 1, of bulk row j, i the column
-// of q (1 <= j <= ny - 2, 2 <= i, i + 12 V - 3 <= nx - 3: every read lies in rows j - 1 .. j +
-// 1, and the bond to W is the E one of the column before, which column 0 of a row with s = 0
-// lacks), in V vectors of four lanes (vector v: members q + 12 v + 3 l, l = 0 .. 3), each
-// step of the V vectors written together so that their dependency chains overlap. On
+// sor_member_step of the W V members q + 3 l, l = 0 .. W V - 1, of bulk row j, i the column
+// of q (1 <= j <= ny - 2, 2 <= i, i + 3 W V - 3 <= nx - 3: every read lies in rows j - 1 ..
+// j + 1, and the bond to W is the E one of the column before, which column 0 of a row with
+// s = 0 lacks), in V vectors of W = lanes<D> lanes (vector v: members q + 3 W v + 3 l,
+// l = 0 .. W - 1), each step of the V vectors written together so that their dependency
+// chains overlap. On
 // success moves them, sets their move lengths (moved[v] lane l) and returns true; otherwise
 // (a lane touches a wall, would step into one, or has no spring acting) writes nothing and
 // returns false.
-template <int V>
+template <class D, int V>
 [[gnu::always_inline]] inline bool sor_stencil_block(const ParticleViewT<double>& p,
                                                      const BondViewT<double>& b,
                                                      LatticeStencil st, const WallsT<double>& w,
                                                      BodyForceT<double> g, index_t q, index_t i,
                                                      index_t j, double omega,
-                                                     double cap_fraction, d4 (&moved)[V]) {
+                                                     double cap_fraction, D (&moved)[V]) {
+  using M = mask_of<D>;
+  constexpr int W = lanes<D>;
   const index_t nx = st.nx, s = row_shift(st, j);
   // q's bonds: to W (eb), E (eb + 3), up (i - 1 + s) (eb + 4), up (i + s) (eb + 5); to its
   // down neighbours (i - 1 + s) (ed) and (i + s) (ed + 2), the up bonds of the row below.
@@ -58,8 +75,8 @@ template <int V>
   const index_t ed = row_first_bond(st, j - 1) + 1 + (s ^ 1) + 3 * (i - 1 + s);
   const std::uint8_t* const brk = b.broken;
   std::uint64_t any_broken = 0;
-#pragma GCC unroll 8
-  for (int l = 0; l < 4 * V; ++l) {
+#pragma GCC unroll 16
+  for (int l = 0; l < W * V; ++l) {
     std::uint64_t f8;
     std::uint32_t f4;
     std::memcpy(&f8, brk + eb + 9 * l, 8);
@@ -67,18 +84,18 @@ template <int V>
     any_broken |= (f8 & 0x0000ffffff0000ffull) | (f4 & 0x00ff00ffu);
   }
   // neighbours in bond order: down (2), W, E, up (2)
-  d4 xq[V], yq[V], x[V][6], y[V][6], rest[V][6], k[V][6], unused;
+  D xq[V], yq[V], x[V][6], y[V][6], rest[V][6], k[V][6], unused;
   std::ptrdiff_t e[V][6];
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
-    const index_t o = q + 12 * v;
+    const index_t o = q + 3 * W * v;
     every_third(p.x + o - 1, x[v][2], xq[v], x[v][3]);
     every_third(p.y + o - 1, y[v][2], yq[v], y[v][3]);
     every_third(p.x + o - nx - 1 + s, x[v][0], x[v][1], unused);
     every_third(p.y + o - nx - 1 + s, y[v][0], y[v][1], unused);
     every_third(p.x + o + nx - 1 + s, x[v][4], x[v][5], unused);
     every_third(p.y + o + nx - 1 + s, y[v][4], y[v][5], unused);
-    const std::ptrdiff_t ebv = eb + 36 * v, edv = ed + 36 * v;
+    const std::ptrdiff_t ebv = eb + 9 * W * v, edv = ed + 9 * W * v;
     const std::ptrdiff_t ev[6] = {edv, edv + 2, ebv, ebv + 3, ebv + 4, ebv + 5};
 #pragma GCC unroll 8
     for (int d = 0; d < 6; ++d) e[v][d] = ev[d];
@@ -86,71 +103,73 @@ template <int V>
     every_ninth_pair(b.k + ebv + 3, k[v][3], k[v][4]);
 #pragma GCC unroll 8
     for (int d : {0, 1, 2, 5}) {
-      rest[v][d] = gather(b.rest + ev[d], 9);
-      k[v][d] = gather(b.k + ev[d], 9);
+      rest[v][d] = gather<D>(b.rest + ev[d], 9);
+      k[v][d] = gather<D>(b.k + ev[d], 9);
     }
   }
-  d4 fx[V] = {}, fy[V] = {}, ks[V] = {};
+  D fx[V] = {}, fy[V] = {}, ks[V] = {};
 #pragma GCC unroll 8
   for (int d = 0; d < 6; ++d) {  // particle_force_at's springs, in its (CSR) order
 #pragma GCC unroll 8
     for (int v = 0; v < V; ++v) {
-      const d4 dx = x[v][d] - xq[v], dy = y[v][d] - yq[v];
-      const d4 len = simd4::sqrt(dx * dx + dy * dy);
-      const d4 stretch = len - rest[v][d];
-      d4 f = k[v][d] * stretch;
+      const D dx = x[v][d] - xq[v], dy = y[v][d] - yq[v];
+      const D len = simd4::sqrt(dx * dx + dy * dy);
+      const D stretch = len - rest[v][d];
+      D f = k[v][d] * stretch;
       if (any_broken) {
         const std::uint8_t* const be = brk + e[v][d];
-        const m4 broken = {be[0] ? -1 : 0, be[9] ? -1 : 0, be[18] ? -1 : 0, be[27] ? -1 : 0};
-        f = (broken & ~(stretch < d4{})) ? d4{} : f;
+        M broken;
+        for (int l = 0; l < W; ++l) broken[l] = be[9 * l] ? -1 : 0;
+        f = (broken & ~(stretch < D{})) ? D{} : f;
         ks[v] = (~broken | (len < rest[v][d])) ? ks[v] + k[v][d] : ks[v];
       } else {
         ks[v] = ks[v] + k[v][d];
       }
-      const m4 apart = len > d4{};
-      const d4 sc = f / len;
+      const M apart = len > D{};
+      const D sc = f / len;
       fx[v] = apart ? fx[v] + sc * dx : fx[v];
       fy[v] = apart ? fy[v] + sc * dy : fy[v];
     }
   }
-  m4 fail = {};
-  d4 r[V];
+  M fail = {};
+  D r[V];
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
-    r[v] = gather(p.radius + q + 12 * v, 3);
+    r[v] = gather<D>(p.radius + q + 3 * W * v, 3);
     if (w.active) {  // add_wall_force adds nothing: no lane touches a wall
-      if (w.active & wall_left) fail |= splat(w.left) - (xq[v] - r[v]) > d4{};
-      if (w.active & wall_right) fail |= (xq[v] + r[v]) - splat(w.right) > d4{};
-      if (w.active & wall_bottom) fail |= splat(w.bottom) - (yq[v] - r[v]) > d4{};
-      if (w.active & wall_top) fail |= (yq[v] + r[v]) - splat(w.top) > d4{};
+      if (w.active & wall_left) fail |= splat_as<D>(w.left) - (xq[v] - r[v]) > D{};
+      if (w.active & wall_right) fail |= (xq[v] + r[v]) - splat_as<D>(w.right) > D{};
+      if (w.active & wall_bottom) fail |= splat_as<D>(w.bottom) - (yq[v] - r[v]) > D{};
+      if (w.active & wall_top) fail |= (yq[v] + r[v]) - splat_as<D>(w.top) > D{};
     }
   }
   if (any(fail)) return false;
-  d4 dx[V], dy[V], len[V];
+  D dx[V], dy[V], len[V];
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
-    fx[v] += splat(g.fx);
-    fy[v] += splat(g.fy);
-    if (p.fext_x) fx[v] += gather(p.fext_x + q + 12 * v, 3);
-    if (p.fext_y) fy[v] += gather(p.fext_y + q + 12 * v, 3);
+    fx[v] += splat_as<D>(g.fx);
+    fy[v] += splat_as<D>(g.fy);
+    if (p.fext_x) fx[v] += gather<D>(p.fext_x + q + 3 * W * v, 3);
+    if (p.fext_y) fy[v] += gather<D>(p.fext_y + q + 3 * W * v, 3);
     // no spring acting (free flight) or a step into a wall: sor_member_step's other branches
-    fail |= sor_move4(fx[v], fy[v], ks[v], ks[v], xq[v], yq[v], r[v], w, omega, cap_fraction,
+    fail |= sor_move_lanes(fx[v], fy[v], ks[v], ks[v], xq[v], yq[v], r[v], w, omega, cap_fraction,
                       dx[v], dy[v], len[v]);
   }
   if (any(fail)) return false;
 #pragma GCC unroll 8
   for (int v = 0; v < V; ++v) {
-    const index_t o = q + 12 * v;
-    d4 nxq = xq[v] + dx[v], nyq = yq[v] + dy[v];
-    if (p.flags &&
-        ((p.flags[o] | p.flags[o + 3] | p.flags[o + 6] | p.flags[o + 9]) & particle_fixed)) {
-      const m4 fixed = {p.flags[o] & particle_fixed ? -1 : 0,
-                        p.flags[o + 3] & particle_fixed ? -1 : 0,
-                        p.flags[o + 6] & particle_fixed ? -1 : 0,
-                        p.flags[o + 9] & particle_fixed ? -1 : 0};
-      nxq = fixed ? xq[v] : nxq;
-      nyq = fixed ? yq[v] : nyq;
-      len[v] = fixed ? d4{} : len[v];
+    const index_t o = q + 3 * W * v;
+    D nxq = xq[v] + dx[v], nyq = yq[v] + dy[v];
+    if (p.flags) {
+      unsigned any_fixed = 0;
+      for (int l = 0; l < W; ++l) any_fixed |= p.flags[o + 3 * l];
+      if (any_fixed & particle_fixed) {
+        M fixed;
+        for (int l = 0; l < W; ++l) fixed[l] = p.flags[o + 3 * l] & particle_fixed ? -1 : 0;
+        nxq = fixed ? xq[v] : nxq;
+        nyq = fixed ? yq[v] : nyq;
+        len[v] = fixed ? D{} : len[v];
+      }
     }
     scatter(p.x + o, 3, nxq);
     scatter(p.y + o, 3, nyq);
@@ -159,8 +178,10 @@ template <int V>
   return true;
 }
 
-// sor_member_step on members[lo .. hi) in order (lattice stencil in inc.lattice), runs of four
-// in vectors; returns their move lengths folded left from the first (parallel_reduce's fold).
+// sor_member_step on members[lo .. hi) in order (lattice stencil in inc.lattice), runs in
+// vectors of `lanes` lanes; returns their move lengths folded left from the first
+// (parallel_reduce's fold).
+template <int lanes>
 inline double sor_stencil_members(ParticleViewT<double> p, BondViewT<double> b,
                                   IncidenceView inc, const WallsT<double>& w,
                                   BodyForceT<double> g, const index_t* members, index_t lo,
@@ -174,23 +195,25 @@ inline double sor_stencil_members(ParticleViewT<double> p, BondViewT<double> b,
     acc = first ? len : MaxJoin{}(acc, len);
     first = false;
   };
-  // Runs of 4 V members three columns apart in a bulk row: in vectors, or (one lane takes a
+  // Runs of W V members three columns apart in a bulk row: in vectors, or (one lane takes a
   // branch the vectors do not) all of them by sor_member_step.
+  using D = dvec<lanes>;
+  constexpr int W = lanes;
   auto run = [&](auto vectors, index_t q, index_t i, index_t j) {
     constexpr int V = decltype(vectors)::value;
-    if (m + 4 * V > hi || i + 12 * V - 3 > st.nx - 3) return false;
-    for (int l = 1; l < 4 * V; ++l)
+    if (m + W * V > hi || i + 3 * W * V - 3 > st.nx - 3) return false;
+    for (int l = 1; l < W * V; ++l)
       if (members[m + l] != q + 3 * l) return false;
-    d4 moved[V];
-    if (sor_stencil_block<V>(p, b, st, w, g, q, i, j, omega, cap_fraction, moved)) {
+    D moved[V];
+    if (sor_stencil_block<D, V>(p, b, st, w, g, q, i, j, omega, cap_fraction, moved)) {
 #pragma GCC unroll 8
       for (int v = 0; v < V; ++v)
-        for (int l = 0; l < 4; ++l) fold(moved[v][l]);
+        for (int l = 0; l < W; ++l) fold(moved[v][l]);
     } else {
-      for (int l = 0; l < 4 * V; ++l)
+      for (int l = 0; l < W * V; ++l)
         fold(sor_member_step(p, b, inc, w, g, q + 3 * l, omega, cap_fraction));
     }
-    m += 4 * V;
+    m += W * V;
     return true;
   };
   while (m < hi) {
