@@ -376,8 +376,10 @@ void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
   expect_same(sor_sweeps(Serial{}, L, inc, c, 0, w, cap), "Serial");
   expect_same(sor_sweeps(Serial{}, L, inc, c, wavefront, w, cap), "Serial, wavefront");
   // the other widths: eight lanes where the target has them, and member by member
+  // (widest_lanes, not 8: a discarded branch outside a template is still instantiated)
   if constexpr (simd4::widest_lanes == 8)
-    expect_same(sor_sweeps<8>(Serial{}, L, inc, c, 0, w, cap), "Serial, 8 lanes");
+    expect_same(sor_sweeps<simd4::widest_lanes>(Serial{}, L, inc, c, 0, w, cap),
+                "Serial, 8 lanes");
   expect_same(sor_sweeps<1>(Serial{}, L, inc, c, 0, w, cap), "Serial, member by member");
   for (int threads : {1, 2}) {
     set_thread_count(threads);

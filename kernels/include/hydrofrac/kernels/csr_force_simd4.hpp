@@ -93,8 +93,8 @@ struct Force4 {
   // finish_particle_force in lanes
   Force4 out{fx, fy, ks, ks};
   if (w.active) add_wall_force_lanes(w, xq, yq, r, out.fx, out.fy, &out.kx, &out.ky);
-  out.fx += splat(g.fx);
-  out.fy += splat(g.fy);
+  out.fx += splat_as<d4>(g.fx);
+  out.fy += splat_as<d4>(g.fy);
   if (p.fext_x) out.fx += ex;
   if (p.fext_y) out.fy += ey;
   return out;

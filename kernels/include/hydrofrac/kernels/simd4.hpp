@@ -9,10 +9,10 @@
 // Elsewhere (other compilers, targets without AVX) HF_SIMD4 is 0 and the users take their
 // scalar code.
 // Where the target also has AVX-512 (HF_SIMD8), eight-lane vectors d8 as well: kernels
-// written for any width (a vector type D and the helpers below that take it) run eight lanes
-// there by default (widest_lanes). On the Zen 5 VM of 22 December a zmm
-// square root or division issued as often as a ymm one, so eight lanes halve the divider's
-// time per lane (docs/performance-log.md).
+// written for any width (a vector type D and the helpers below that take it) can run eight
+// lanes there (widest_lanes). On the Zen 5 VM of 22 December a zmm square root or division
+// issued as often as a ymm one, so eight lanes halve the divider's time per lane
+// (docs/performance-log.md).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -49,7 +49,6 @@ inline constexpr int sor_lanes = HF_SIMD4 ? 4 : 1;
 using d4 = double __attribute__((vector_size(32)));
 using m4 = long long __attribute__((vector_size(32)));  // a lane mask: all ones or zero
 
-inline d4 splat(double v) { return d4{v, v, v, v}; }
 inline bool any(m4 m) { return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0; }
 inline d4 sqrt(d4 v) { return reinterpret_cast<d4>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
 
@@ -79,7 +78,10 @@ template <int W>
 using dvec = typename lanes_type<W>::type;
 
 // For a vector type D of either width: its lanes, its mask type, a value in every lane, and
-// W consecutive values.
+// (load, store) its lanes' consecutive values. Eight lanes are loaded and stored as two
+// halves: the kernels' rows start at any offset, so one 64-byte access nearly always spans
+// two cache lines (the stencil force with whole 64-byte loads: 0.73-0.77x at 10^6 particles,
+// the log of 22 December).
 template <class D>
 inline constexpr int lanes = sizeof(D) / sizeof(double);
 template <class D>
