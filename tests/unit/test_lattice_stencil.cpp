@@ -298,7 +298,7 @@ TEST(LatticeStencil, SameBitsWithRowZeroShifted) {
 struct SorRun {
   std::vector<real> x, y, maxd;
 };
-template <int lanes = simd4::sor_lanes, class Space>
+template <int lanes = 0, class Space>
 SorRun sor_sweeps(Space sp, const Lattice& L0, IncidenceView inc, const Colouring& c,
                   index_t block, const Walls& w, real cap) {
   Lattice L = L0;
@@ -373,13 +373,18 @@ void check_sor_matches_csr(const Lattice& L, const Walls& w, real cap) {
   auto expect_same = [&](const SorRun& a, const char* what) { expect_same_run(a, ref, what); };
   const index_t wavefront = std::max<index_t>(c.bandwidth, 3 * L.bonds.incidence().lattice.nx);
   expect_same(sor_sweeps(Serial{}, L, csr, c, 0, w, cap), "CSR, Serial");
-  expect_same(sor_sweeps(Serial{}, L, inc, c, 0, w, cap), "Serial");
+  expect_same(sor_sweeps(Serial{}, L, inc, c, 0, w, cap), "Serial");  // simd4::sor_lanes
+  // simd4::sor_front_lanes
   expect_same(sor_sweeps(Serial{}, L, inc, c, wavefront, w, cap), "Serial, wavefront");
-  // the other widths: eight lanes where the target has them, and member by member
-  // (widest_lanes, not 8: a discarded branch outside a template is still instantiated)
-  if constexpr (simd4::widest_lanes == 8)
-    expect_same(sor_sweeps<simd4::widest_lanes>(Serial{}, L, inc, c, 0, w, cap),
-                "Serial, 8 lanes");
+  // the other widths: each order in the other's lanes where they differ (eight lanes where the
+  // target has them; the names, not 8: a discarded branch outside a template is still
+  // instantiated), and member by member
+  if constexpr (simd4::sor_front_lanes != simd4::sor_lanes) {
+    expect_same(sor_sweeps<simd4::sor_front_lanes>(Serial{}, L, inc, c, 0, w, cap),
+                "Serial, front's lanes");
+    expect_same(sor_sweeps<simd4::sor_lanes>(Serial{}, L, inc, c, wavefront, w, cap),
+                "Serial, wavefront, colour-sweep lanes");
+  }
   expect_same(sor_sweeps<1>(Serial{}, L, inc, c, 0, w, cap), "Serial, member by member");
   for (int threads : {1, 2}) {
     set_thread_count(threads);

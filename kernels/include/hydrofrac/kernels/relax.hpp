@@ -137,44 +137,52 @@ T sor_front_stage(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
 // two blocks at the middle, h - 1 and h, take colour k at the same stage: the same colour,
 // which shares no bond. Until then neither front reads a block the other writes, so the
 // fronts run unsynchronised in one launch, and the last stages one launch each. The same bits
-// again. `lanes`: as sor_colour_sweep.
-template <int lanes = simd4::sor_lanes, class Space, class T>
+// again. `lanes`: as sor_colour_sweep; 0 (the default) takes them by the order: the
+// wavefront (c.block > 0), whose blocks stay in cache, simd4::sor_front_lanes (eight where the
+// target has AVX-512), colour after colour, which streams, simd4::sor_lanes (four).
+template <int lanes = 0, class Space, class T>
 T sor_sweep(Space sp, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
             BodyForceT<T> g, ColouringView c, T omega, T step_cap) {
-  const index_t nblocks = c.block > 0 ? (p.n + c.block - 1) / c.block : 1;
-  if constexpr (std::is_same_v<Space, Threads>) {
-    if (nblocks >= 2 && !detail::single_thread().load(std::memory_order_relaxed) &&
-        thread_count() >= 2) {
-      // front 0: blocks 0 .. h - 1 up; front 1: blocks nb - 1 down to h. Front f's local stage
-      // is the global stage minus off[f], so that the middle blocks take colour k at the
-      // global stage mid - 1 + k.
-      const index_t h = nblocks / 2, len[2] = {h, nblocks - h};
-      const index_t mid = std::max(len[0], len[1]);
-      const index_t off[2] = {mid - len[0], mid - len[1]};
-      const index_t base[2] = {0, nblocks - 1}, dir[2] = {1, -1};
-      T part[2] = {0, 0};
-      T* const out = part;
-      // Stages [s0, s1) of both fronts, one front per thread.
-      auto stages = [=](index_t s0, index_t s1) {
-        parallel_for(Threads{0}, 2, [=](index_t f) {
-          T m = out[f];
-          for (index_t s = s0; s < s1; ++s)
-            m = std::max(m, sor_front_stage<lanes>(Serial{}, p, b, inc, w, g, c, omega,
-                                                   step_cap, base[f], dir[f], len[f],
-                                                   s - off[f]));
-          out[f] = m;
-        });
-      };
-      stages(0, mid - 1);
-      for (index_t s = mid - 1; s < mid + c.colours - 1; ++s) stages(s, s + 1);
-      return std::max(part[0], part[1]);
+  if constexpr (lanes == 0) {
+    if (c.block > 0)
+      return sor_sweep<simd4::sor_front_lanes>(sp, p, b, inc, w, g, c, omega, step_cap);
+    return sor_sweep<simd4::sor_lanes>(sp, p, b, inc, w, g, c, omega, step_cap);
+  } else {
+    const index_t nblocks = c.block > 0 ? (p.n + c.block - 1) / c.block : 1;
+    if constexpr (std::is_same_v<Space, Threads>) {
+      if (nblocks >= 2 && !detail::single_thread().load(std::memory_order_relaxed) &&
+          thread_count() >= 2) {
+        // front 0: blocks 0 .. h - 1 up; front 1: blocks nb - 1 down to h. Front f's local stage
+        // is the global stage minus off[f], so that the middle blocks take colour k at the
+        // global stage mid - 1 + k.
+        const index_t h = nblocks / 2, len[2] = {h, nblocks - h};
+        const index_t mid = std::max(len[0], len[1]);
+        const index_t off[2] = {mid - len[0], mid - len[1]};
+        const index_t base[2] = {0, nblocks - 1}, dir[2] = {1, -1};
+        T part[2] = {0, 0};
+        T* const out = part;
+        // Stages [s0, s1) of both fronts, one front per thread.
+        auto stages = [=](index_t s0, index_t s1) {
+          parallel_for(Threads{0}, 2, [=](index_t f) {
+            T m = out[f];
+            for (index_t s = s0; s < s1; ++s)
+              m = std::max(m, sor_front_stage<lanes>(Serial{}, p, b, inc, w, g, c, omega,
+                                                     step_cap, base[f], dir[f], len[f],
+                                                     s - off[f]));
+            out[f] = m;
+          });
+        };
+        stages(0, mid - 1);
+        for (index_t s = mid - 1; s < mid + c.colours - 1; ++s) stages(s, s + 1);
+        return std::max(part[0], part[1]);
+      }
     }
+    T maxd = 0;
+    for (index_t t = 0; t < nblocks + c.colours - 1; ++t)
+      maxd = std::max(maxd, sor_front_stage<lanes>(sp, p, b, inc, w, g, c, omega, step_cap, 0, 1,
+                                                   nblocks, t));
+    return maxd;
   }
-  T maxd = 0;
-  for (index_t t = 0; t < nblocks + c.colours - 1; ++t)
-    maxd = std::max(maxd, sor_front_stage<lanes>(sp, p, b, inc, w, g, c, omega, step_cap, 0, 1,
-                                                 nblocks, t));
-  return maxd;
 }
 
 // Net force into p.fx, p.fy (two owner-computes passes: per bond, then the per-particle CSR

@@ -41,9 +41,13 @@ namespace hf::simd4 {
 // kernels written for any width take their width as a template parameter defaulting to this,
 // so that the tests can run the narrower ones too.
 inline constexpr int widest_lanes = HF_SIMD8 ? 8 : HF_SIMD4 ? 4 : 1;
-// The sor sweep's default (sor_stencil_simd4.hpp): four lanes, or none. Eight were faster in
-// cache but slower at 10^6 particles and more (the Zen 5 VM, 22 December; the log).
+// The sor sweep's widths (sor_stencil_simd4.hpp, relax.hpp's sor_sweep). Colour after colour,
+// where the sweep streams every array from memory: four lanes, or none; eight were 0.85-0.92x
+// as fast there at 10^6 particles and more. The wavefront, whose blocks stay in cache: the
+// widest, 1.2-1.3x faster in eight lanes at 11 500 particles and up to 1.15x at 10^7 (the
+// Zen 5 VM, 22 December; the log).
 inline constexpr int sor_lanes = HF_SIMD4 ? 4 : 1;
+inline constexpr int sor_front_lanes = widest_lanes;
 
 #if HF_SIMD4
 using d4 = double __attribute__((vector_size(32)));
@@ -173,6 +177,15 @@ inline index_t opaque(index_t v) {
   __asm__("" : "+r"(v));
   return v;
 }
+#if HF_SIMD8
+// Eight lanes as two four-lane halves joined, not eight inserts into one zmm register: the
+// eight-lane sor wavefront against the four-lane one ran 0.88-0.92x at >= 10^6 particles with
+// the inserts, 1.05-1.10x with the halves (the Zen 5 VM, 22 December; the log).
+template <>
+inline d8 gather<d8>(const double* p, std::ptrdiff_t stride) {
+  return concat(gather<d4>(p, stride), gather<d4>(p + 4 * stride, stride));
+}
+#endif
 template <class D>
 inline void scatter(double* p, std::ptrdiff_t stride, D v) {
   for (int l = 0; l < lanes<D>; ++l) p[l * stride] = v[l];

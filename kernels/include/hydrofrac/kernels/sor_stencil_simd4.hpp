@@ -11,9 +11,11 @@
 // members outside the bulk and those no run covers. The whole sor sweep: 1.9-2.2x faster
 // than sor_member_step alone (docs/performance-log.md).
 // Written for any width W (four lanes, or eight where the target has AVX-512: runs of 3 W
-// columns). The sweep takes four by default (simd4::sor_lanes): on the Zen 5 VM of 22
-// December eight lanes were 1.15x faster at 11 500 particles but 0.88-0.95x at 1.16 10^6 and
-// 1.16 10^7 (runs of one or two eight-lane vectors alike); the unit tests run both.
+// columns; eight lanes take one vector a run, two were slower). sor_sweep's wavefront takes
+// the widest (simd4::sor_front_lanes), colour after colour four (simd4::sor_lanes): on the
+// Zen 5 VM of 22 December eight lanes ran the wavefront, whose blocks stay in cache,
+// 1.23-1.27x faster at 11 500 particles and 1.05-1.10x at 1.16 10^6, but the sweeps that
+// stream every array from memory 0.85-0.92x as fast (the log); the unit tests run both.
 #pragma once
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/lattice_stencil.hpp"
@@ -220,7 +222,8 @@ inline double sor_stencil_members(ParticleViewT<double> p, BondViewT<double> b,
     const index_t q = members[m];
     const index_t j = q / st.nx, i = q - j * st.nx;
     if (j >= 1 && j <= st.ny - 2 && i >= 2) {
-      if (run(std::integral_constant<int, 2>{}, q, i, j) ||
+      // four lanes: two vectors a run, then one; eight: one (two were slower, the log)
+      if ((W < 8 && run(std::integral_constant<int, 2>{}, q, i, j)) ||
           run(std::integral_constant<int, 1>{}, q, i, j))
         continue;
     }
