@@ -387,7 +387,8 @@ RelaxScratch Mechanics::relax_scratch() {
 
 // Block of the sor sweep's colour wavefront (relax.hpp sor_sweep): the few blocks in flight
 // (~12 MB at 16 384 particles) stay in cache. Measured in bench_lattice (sor_sweep against
-// sor_sweep_plain).
+// sor_sweep_plain; on the Zen 5 VM of 22 December blocks of 4 096 ran the sweep 0.90-0.98x as
+// fast at >= 10^6 particles, of 65 536 0.77-0.83x).
 constexpr index_t sor_wavefront_block = 16384;
 
 const Colouring& Mechanics::colouring() {
