@@ -177,6 +177,7 @@ BENCHMARK(BM_thomas_y<1>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_x<1>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_x<4>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_x<8>)->Apply(sizes);
+BENCHMARK(BM_adi_sweep_x<16>)->Apply(sizes);
 BENCHMARK(BM_adi_sweep_y<1>)->Apply(sizes);
 BENCHMARK(BM_adi_step)->Apply(sizes);
 

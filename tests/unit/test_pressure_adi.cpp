@@ -155,6 +155,26 @@ TEST(AdiHalfStep, MatchesAssembledThomasReference) {
     check_sweeps<8>(40, 33, false, h, 0.0);
     check_sweeps<16>(19, 45, false, h, 1.0);
   }
+  // Lines of 512: whole 4 KiB, so the scratch pitch is padded by one cache line.
+  check_sweeps<8>(512, 11, false, 1e-3, 1.0);
+}
+
+// The separate-line scratch pitch: at least the length, whole 64-byte lines, an odd number of
+// them (so that the 3 W arrays of a group start in distinct sets of a 64-set cache).
+TEST(AdiHalfStep, ScratchPitchIsAnOddNumberOfCacheLines) {
+  EXPECT_EQ(adi_separate_pitch(512), 520);
+  EXPECT_EQ(adi_separate_pitch(4096), 4104);
+  EXPECT_EQ(adi_separate_pitch(40), 40);
+  for (index_t len = 1; len <= 5000; ++len) {
+    const std::ptrdiff_t p = adi_separate_pitch(len);
+    ASSERT_GE(p, len);
+    ASSERT_LT(p, len + 16);
+    ASSERT_EQ(p % 8, 0);
+    ASSERT_EQ((p / 8) % 2, 1) << len;
+  }
+  for (int w = 0; w < 24; ++w)  // eight lines' arrays at 4096: 24 distinct sets
+    for (int v = 0; v < w; ++v)
+      EXPECT_NE((w * adi_separate_pitch(4096) / 8) % 64, (v * adi_separate_pitch(4096) / 8) % 64);
 }
 
 // adi_coefficients_and_x_half_step: the coefficient pass and the x half step in one pass

@@ -67,9 +67,11 @@ struct AdiStepScratchT {
 };
 using AdiStepScratch = AdiStepScratchT<real>;
 
-// Default lockstep widths (bench_fluid): the x sweep runs 4 rows in lockstep; the y sweep
-// eliminates a work item's adjacent columns together (its width is not used).
-inline constexpr int adi_width_x = 4;
+// Default lockstep widths (bench_fluid): the x sweep runs 8 rows in lockstep (two four-lane
+// recurrences; on the Zen 5 VM 1.1-1.27x faster than 4 and than 16 since the scratch pitch,
+// adi_separate_pitch); the y sweep eliminates a work item's adjacent columns together (its
+// width is not used).
+inline constexpr int adi_width_x = 8;
 inline constexpr int adi_width_y = 8;
 
 // Line scratch of both sweeps (the larger of the two; they run one after the other).

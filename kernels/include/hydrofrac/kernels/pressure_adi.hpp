@@ -207,17 +207,28 @@ struct AdiSweepT {
   bool node_k = false;
 };
 
+// Values from one of a separate-line group's scratch arrays to the next: the length rounded
+// up to whole 64-byte lines, and to an odd number of them, so that the 3 W arrays, read at the
+// same element together (adi_separate_solve_simd4's 4 x 4 blocks), start in distinct sets of
+// a 64-set cache. With a pitch of whole 4 KiB (lines of 512 or 4096) they all fell into one
+// set, which eight lines in lockstep (24 arrays) overflowed: 1.39-1.59x slower at W = 8 on
+// the Zen 5 VM (23 December; W = 4, 12 arrays, as fast either way).
+constexpr std::ptrdiff_t adi_separate_pitch(index_t length) {
+  const std::ptrdiff_t lines = (static_cast<std::ptrdiff_t>(length) + 7) / 8;
+  return 8 * (lines | 1);
+}
+
 // Scratch adi_half_step<W> needs for the sweep `s` split into `slots` work items: for
 // adjacent lines (line_stride == 1, the y sweep) one eliminated upper diagonal per unknown
 // plus one value per line (the eliminated right-hand side is kept in p_out); for separate
-// lines (the x sweep) 3 * W * length values per item (the row entries of W lines, which the
-// elimination then overwrites, kept out of the strided grid arrays).
+// lines (the x sweep) 3 * W * adi_separate_pitch(length) values per item (the row entries of
+// W lines, which the elimination then overwrites, kept out of the strided grid arrays).
 template <int W>
 constexpr std::ptrdiff_t adi_scratch_size(index_t count, index_t length,
                                           std::ptrdiff_t line_stride, index_t slots) {
   return line_stride == 1
              ? static_cast<std::ptrdiff_t>(count) * (length + 1)
-             : static_cast<std::ptrdiff_t>(3) * W * length * (slots > 1 ? slots : 1);
+             : 3 * W * adi_separate_pitch(length) * (slots > 1 ? slots : 1);
 }
 template <int W, class T>
 constexpr std::ptrdiff_t adi_scratch_size(const AdiSweepT<T>& s, index_t slots) {
@@ -356,15 +367,16 @@ inline void adi_rows_adjacent(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
 // double lines with unit element stride: G four-lane vectors (lane = line) as G independent
 // recurrences, each 4 x 4 block of the lines' scratch rows transposed in registers (and the
 // eliminated values transposed back into them). The lanes do adi_eliminate's arithmetic and
-// the same back substitution: the same bits. cw: line w's rh, ae, aw at cw + (3w + 0/1/2) len;
-// out: line w's element k at out[w * ls + k].
+// the same back substitution: the same bits. cw: line w's rh, ae, aw at cw + (3w + 0/1/2) L
+// (L = adi_separate_pitch(len)); out: line w's element k at out[w * ls + k].
 template <int W>
 inline void adi_separate_solve_simd4(index_t len, double* __restrict cw, double* __restrict out,
                                      std::ptrdiff_t ls) {
   using simd4::d4;
   static_assert(W % 4 == 0, "whole vectors of lines");
   constexpr int G = W / 4;
-  const std::ptrdiff_t L = len, S = 3 * L;  // S: from one line's scratch to the next
+  // S: from one line's scratch to the next
+  const std::ptrdiff_t L = adi_separate_pitch(len), S = 3 * L;
   d4 gp[G], dp[G];
   auto eliminate = [&](int g, bool first, d4 rh, d4 ae, d4 aw, d4& c, d4& d) {
     const d4 e = first ? d4{} + 1.0 : 1.0 + aw * gp[g];
@@ -431,7 +443,8 @@ inline void adi_separate_solve_simd4(index_t len, double* __restrict cw, double*
 #endif
 
 // Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in
-// one vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * len),
+// one vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * L, L the
+// pitch),
 // then the W recurrences in lockstep (independent chains hide the division's latency; for
 // double lines with W a multiple of 4, four-lane vectors over 4 x 4 blocks of the scratch
 // transposed in registers, adi_separate_solve_simd4: forced `omp simd` vectors over lines
@@ -444,7 +457,7 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
   const std::ptrdiff_t es = s.elem_stride, ls = s.line_stride;
   const std::ptrdiff_t wofs = s.node_k ? 0 : es, sofs = s.node_k ? 0 : ls;
   const T nk = s.node_k ? T(1) : T(0);
-  const std::ptrdiff_t L = len;
+  const std::ptrdiff_t L = adi_separate_pitch(len);
   for (index_t w = 0; w < nw; ++w) {
     const index_t line = l0 + w;
     const AcrossMask<T> m =
@@ -498,7 +511,7 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
   // Back substitution; each solution value is stored once.
   T* __restrict out = s.p_out;
   for (index_t w = 0; w < nw; ++w)
-    out[static_cast<std::ptrdiff_t>(l0 + w) * ls + (L - 1) * es] = cw[3 * w * L + L - 1];
+    out[static_cast<std::ptrdiff_t>(l0 + w) * ls + (len - 1) * es] = cw[3 * w * L + len - 1];
   for (index_t k = len - 2; k >= 0; --k) {
     for (index_t w = 0; w < nw; ++w) {
       T* __restrict d = cw + 3 * w * L;
@@ -510,10 +523,10 @@ inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* 
   }
 }
 
-// Work item q's part of the scratch of the separate-line sweep s (3 W values per element).
+// Work item q's part of the scratch of the separate-line sweep s (3 W pitches).
 template <int W, class T>
 inline T* separate_scratch(const AdiSweepT<T>& s, T* scratch, index_t q) {
-  return scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * s.length;
+  return scratch + static_cast<std::ptrdiff_t>(q) * 3 * W * adi_separate_pitch(s.length);
 }
 // The group of separate lines from l0 (W of them, fewer at the end of the sweep); the
 // sweep's first and last groups mask their missing neighbour lines.
