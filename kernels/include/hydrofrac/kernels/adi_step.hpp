@@ -68,9 +68,9 @@ struct AdiStepScratchT {
 using AdiStepScratch = AdiStepScratchT<real>;
 
 // Default lockstep widths (bench_fluid): the x sweep runs 8 rows in lockstep (two four-lane
-// recurrences; on the Zen 5 VM 1.1-1.27x faster than 4 and than 16 since the scratch pitch,
-// adi_separate_pitch); the y sweep eliminates a work item's adjacent columns together (its
-// width is not used).
+// recurrences; on the Zen 5 VM 1.11-1.27x faster than 4, and than 16 but at 4096^2 on one
+// thread, since the scratch pitch adi_separate_pitch); the y sweep eliminates a work item's
+// adjacent columns together (its width is not used).
 inline constexpr int adi_width_x = 8;
 inline constexpr int adi_width_y = 8;
 
