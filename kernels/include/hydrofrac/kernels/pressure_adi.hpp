@@ -207,12 +207,13 @@ struct AdiSweepT {
   bool node_k = false;
 };
 
-// Values from one of a separate-line group's scratch arrays to the next: the length rounded
-// up to whole 64-byte lines, and to an odd number of them, so that the 3 W arrays, read at the
-// same element together (adi_separate_solve_simd4's 4 x 4 blocks), start in distinct sets of
-// a 64-set cache. With a pitch of whole 4 KiB (lines of 512 or 4096) they all fell into one
-// set, which eight lines in lockstep (24 arrays) overflowed: 1.39-1.59x slower at W = 8 on
-// the Zen 5 VM (23 December; W = 4, 12 arrays, as fast either way).
+// Values from one of a separate-line group's scratch arrays to the next: the length rounded up
+// to whole runs of 8 values (a 64-byte cache line of doubles), and to an odd number of them, so
+// that the 3 W arrays, read at the same element together (adi_separate_solve_simd4's 4 x 4
+// blocks), start in distinct sets of a 64-set cache. With a pitch of whole 4 KiB (lines of 512
+// or 4096) they all fell into one set, which eight lines in lockstep (24 arrays) overflowed:
+// 1.39-1.59x slower at W = 8 on the Zen 5 VM (23 December; W = 4, 12 arrays, as fast either
+// way).
 constexpr std::ptrdiff_t adi_separate_pitch(index_t length) {
   const std::ptrdiff_t lines = (static_cast<std::ptrdiff_t>(length) + 7) / 8;
   return 8 * (lines | 1);
@@ -442,15 +443,14 @@ inline void adi_separate_solve_simd4(index_t len, double* __restrict cw, double*
 }
 #endif
 
-// Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in
-// one vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * L, L the
-// pitch),
-// then the W recurrences in lockstep (independent chains hide the division's latency; for
-// double lines with W a multiple of 4, four-lane vectors over 4 x 4 blocks of the scratch
-// transposed in registers, adi_separate_solve_simd4: forced `omp simd` vectors over lines
-// this far apart would need gathers),
-// overwriting ae with the eliminated upper diagonal and rh with the eliminated rhs, then
-// the solution. Edge: the group holds the sweep's first or last line.
+// Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in one
+// vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * L, L =
+// adi_separate_pitch(len)), then the W recurrences in lockstep (independent chains hide the
+// division's latency; for double lines with W a multiple of 4, four-lane vectors over 4 x 4
+// blocks of the scratch transposed in registers, adi_separate_solve_simd4: forced `omp simd`
+// vectors over lines this far apart would need gathers), overwriting ae with the eliminated
+// upper diagonal and rh with the eliminated rhs, then the solution. Edge: the group holds the
+// sweep's first or last line.
 template <int W, bool Edge, class T>
 inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
   const index_t len = s.length;
