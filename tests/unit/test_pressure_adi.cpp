@@ -159,6 +159,52 @@ TEST(AdiHalfStep, MatchesAssembledThomasReference) {
   check_sweeps<8>(512, 11, false, 1e-3, 1.0);
 }
 
+// The x sweep's entries pass in explicit vectors of four and (with AVX-512) eight rows gives
+// the bits of the loop GCC vectorises (lanes = 1), for every line of random fields with held
+// nodes, each operator, lines in the middle both masked (Edge) and not, and lengths that leave
+// no interior row, a ragged tail, or none.
+template <int lanes>
+void check_entries(index_t nx, index_t ny, bool node_k) {
+  SCOPED_TRACE(::testing::Message() << "lanes " << lanes << " " << nx << "x" << ny
+                                    << (node_k ? " node-K" : " conservative"));
+  PressureGrid g = random_grid(nx, ny, 7);
+  Coeffs c = coefficients(g, node_k);
+  std::vector<double> out(static_cast<std::size_t>(g.size()), -1.0);
+  for (std::size_t q = 0; q < out.size(); ++q)
+    if (c.fixed[q]) out[q] = 1e4 * c.fixed[q];
+  const double* P = g.P.data();
+  AdiSweepT<double> s = adi_sweep_x(c.view(nx, ny, node_k), P, out.data());
+  s.h = 1e-3; s.theta = 0.7; s.hs = 1e-3;  // theta != 1: fac * hr is rounded
+  const auto size = static_cast<std::size_t>(3 * adi_separate_pitch(nx));
+  auto entries = [&](auto lanes_tag, auto edge_tag, index_t line) {
+    std::vector<double> e(size, 0.0);
+    detail::adi_separate_entries<decltype(lanes_tag)::value, decltype(edge_tag)::value>(
+        s, line, e.data());
+    return e;
+  };
+  using one = std::integral_constant<int, 1>;
+  using many = std::integral_constant<int, lanes>;
+  for (index_t l = 0; l < ny; ++l) {
+    EXPECT_TRUE(same_bits(entries(one{}, std::true_type{}, l),
+                          entries(many{}, std::true_type{}, l)))
+        << "masked line " << l;
+    if (l > 0 && l + 1 < ny)
+      EXPECT_TRUE(same_bits(entries(one{}, std::false_type{}, l),
+                            entries(many{}, std::false_type{}, l)))
+          << "line " << l;
+  }
+}
+
+TEST(AdiHalfStep, EntriesInVectorsSameBitsAsTheLoop) {
+  for (bool node_k : {false, true})
+    for (index_t nx : {2, 3, 10, 40, 515}) {
+      check_entries<4>(nx, 9, node_k);
+#if HF_SIMD8
+      check_entries<8>(nx, 9, node_k);
+#endif
+    }
+}
+
 // The separate-line scratch pitch: at least the length, whole 64-byte lines, an odd number of
 // them (so that the 3 W arrays of a group start in distinct sets of a 64-set cache).
 TEST(AdiHalfStep, ScratchPitchIsAnOddNumberOfCacheLines) {

@@ -443,47 +443,109 @@ inline void adi_separate_solve_simd4(index_t len, double* __restrict cw, double*
 }
 #endif
 
-// Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in one
-// vectorised pass along the line into scratch (rh, ae, aw: cw + (3w + 0/1/2) * L, L =
-// adi_separate_pitch(len)), then the W recurrences in lockstep (independent chains hide the
-// division's latency; for double lines with W a multiple of 4, four-lane vectors over 4 x 4
-// blocks of the scratch transposed in registers, adi_separate_solve_simd4: forced `omp simd`
-// vectors over lines this far apart would need gathers), overwriting ae with the eliminated
-// upper diagonal and rh with the eliminated rhs, then the solution. Edge: the group holds the
-// sweep's first or last line.
-template <int W, bool Edge, class T>
-inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
+#if HF_SIMD4
+// The interior entries (rows k0 .. k1-1, neither end of the line) of a separate double line
+// with unit element stride, a vector of D's lanes (consecutive rows) at a time: adi_entries'
+// arithmetic in its order, lane by lane (the same bits; tested), its fixed codes turned into a
+// lane mask. GCC's own vectorisation of that loop gathered the held values, spilled and
+// shuffled masks. Returns the first row not done (fewer than D's lanes remain).
+template <class D, bool Edge>
+inline index_t adi_entries_simd(const AdiSweepT<double>& s, std::ptrdiff_t base, index_t k0,
+                                index_t k1, const AcrossMask<double>& m, std::ptrdiff_t ls,
+                                std::ptrdiff_t wofs, std::ptrdiff_t sofs, double nk,
+                                double* __restrict rh, double* __restrict ae,
+                                double* __restrict aw) {
+  using simd4::load;
+  using simd4::store;
+  constexpr int V = simd4::lanes<D>;
+  const double* __restrict pin = s.p_in;
+  const double* __restrict tc = s.t_across;
+  const double* __restrict ta = s.t_along;
+  const double* __restrict held = s.p_out;
+  const double rest = 1.0 - nk;
+  index_t k = k0;
+  for (; k + V <= k1; k += V) {
+    const std::ptrdiff_t n = base + k;
+    const D p = load<D>(pin + n);
+    D across;
+    if constexpr (Edge) {
+      const D tn = m.fn * load<D>(tc + n);
+      const D ts = m.fs * (nk * load<D>(tc + n) + rest * load<D>(tc + n - m.os));
+      across = tn * (load<D>(pin + n + m.on) - p) - ts * (p - load<D>(pin + n - m.os));
+    } else {
+      const D ts = load<D>(tc + n - sofs);
+      across = load<D>(tc + n) * (load<D>(pin + n + ls) - p) - ts * (p - load<D>(pin + n - ls));
+    }
+    const D hr = s.h * load<D>(s.rc + n);
+    const auto is_held = simd4::nonzero_bytes<D>(s.fixed + n);
+    const D zero{};
+    const D r = p + m.fac * hr * across + s.hs * load<D>(s.src + n);
+    store(rh + k, is_held ? load<D>(held + n) : r);
+    store(ae + k, is_held ? zero : hr * load<D>(ta + n));
+    store(aw + k, is_held ? zero : hr * load<D>(ta + n - wofs));
+  }
+  return k;
+}
+#endif
+
+// The entries of separate line `line` (rh, ae, aw at rh, rh + L, rh + 2 L; L =
+// adi_separate_pitch(length)) in one pass along it: adi_entries, the interior rows in a
+// vectorised loop, in `lanes`-wide explicit vectors (adi_entries_simd) where the line is of
+// double with unit element stride and the target has them (1: the loop GCC vectorises).
+template <int lanes, bool Edge, class T>
+inline void adi_separate_entries(const AdiSweepT<T>& s, index_t line, T* rh) {
   const index_t len = s.length;
   const std::ptrdiff_t es = s.elem_stride, ls = s.line_stride;
   const std::ptrdiff_t wofs = s.node_k ? 0 : es, sofs = s.node_k ? 0 : ls;
   const T nk = s.node_k ? T(1) : T(0);
   const std::ptrdiff_t L = adi_separate_pitch(len);
-  for (index_t w = 0; w < nw; ++w) {
-    const index_t line = l0 + w;
-    const AcrossMask<T> m =
-        Edge ? across_mask(s, line, ls) : AcrossMask<T>{s.theta, T(1), T(1), ls, ls};
-    const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(line) * ls;
-    T* __restrict rh = cw + 3 * w * L;
-    T* __restrict ae = rh + L;
-    T* __restrict aw = ae + L;
-    const T* __restrict held = s.p_out;
-    auto one = [&](index_t k, auto first_tag, auto last_tag) {
-      constexpr bool first = decltype(first_tag)::value, last = decltype(last_tag)::value;
-      const std::ptrdiff_t n = base + k * es;
-      const AdiEntries<T> a = adi_entries<first, last, Edge>(s, n, held[n], m, ls, wofs, sofs, nk);
-      rh[k] = a.rh; ae[k] = a.ae; aw[k] = a.aw;
-    };
-    using yes = std::true_type;
-    using no = std::false_type;
-    if (len == 1) {
-      one(0, yes{}, yes{});
-      continue;
-    }
-    one(0, yes{}, no{});
-#pragma omp simd
-    for (index_t k = 1; k < len - 1; ++k) one(k, no{}, no{});
-    one(len - 1, no{}, yes{});
+  const AcrossMask<T> m =
+      Edge ? across_mask(s, line, ls) : AcrossMask<T>{s.theta, T(1), T(1), ls, ls};
+  const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(line) * ls;
+  T* __restrict ae = rh + L;
+  T* __restrict aw = ae + L;
+  const T* __restrict held = s.p_out;
+  auto one = [&](index_t k, auto first_tag, auto last_tag) {
+    constexpr bool first = decltype(first_tag)::value, last = decltype(last_tag)::value;
+    const std::ptrdiff_t n = base + k * es;
+    const AdiEntries<T> a = adi_entries<first, last, Edge>(s, n, held[n], m, ls, wofs, sofs, nk);
+    rh[k] = a.rh; ae[k] = a.ae; aw[k] = a.aw;
+  };
+  using yes = std::true_type;
+  using no = std::false_type;
+  if (len == 1) {
+    one(0, yes{}, yes{});
+    return;
   }
+  one(0, yes{}, no{});
+  index_t k = 1;
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double> && lanes > 1) {
+    if (es == 1)
+      k = adi_entries_simd<simd4::dvec<lanes>, Edge>(s, base, 1, len - 1, m, ls, wofs, sofs, nk,
+                                                     rh, ae, aw);
+  }
+#endif
+#pragma omp simd
+  for (index_t kk = k; kk < len - 1; ++kk) one(kk, no{}, no{});
+  one(len - 1, no{}, yes{});
+}
+
+// Separate lines (the x sweep): lines l0 .. l0+nw-1 (nw <= W). First each line's entries in one
+// vectorised pass along the line into scratch (adi_separate_entries; rh, ae, aw: cw + (3w +
+// 0/1/2) * L, L = adi_separate_pitch(len)), then the W recurrences in lockstep (independent
+// chains hide the division's latency; for double lines with W a multiple of 4, four-lane
+// vectors over 4 x 4 blocks of the scratch transposed in registers, adi_separate_solve_simd4:
+// forced `omp simd` vectors over lines this far apart would need gathers), overwriting ae with
+// the eliminated upper diagonal and rh with the eliminated rhs, then the solution. Edge: the
+// group holds the sweep's first or last line.
+template <int W, bool Edge, class T>
+inline void adi_rows_separate(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
+  const index_t len = s.length;
+  const std::ptrdiff_t es = s.elem_stride, ls = s.line_stride;
+  const std::ptrdiff_t L = adi_separate_pitch(len);
+  for (index_t w = 0; w < nw; ++w)
+    adi_separate_entries<simd4::widest_lanes, Edge>(s, l0 + w, cw + 3 * w * L);
 #if HF_SIMD4
   if constexpr (std::is_same_v<T, double> && W % 4 == 0) {
     if (nw == W && es == 1) {

@@ -147,6 +147,29 @@ inline bool any_byte(const unsigned char* p) {
   }
   return a != 0;
 }
+// A lane mask of D's lanes from as many bytes at p: lane l set where p[l] is not zero.
+template <class D>
+inline mask_of<D> nonzero_bytes(const std::uint8_t* p) {
+#if HF_SIMD8
+  if constexpr (sizeof(D) == 64) {
+    std::uint64_t u;
+    __builtin_memcpy(&u, p, 8);
+    const __m512i v = _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(u)));
+    return reinterpret_cast<m8>(v) != 0;
+  }
+#endif
+#if defined(__AVX2__)
+  if constexpr (sizeof(D) == 32) {
+    std::uint32_t u;
+    __builtin_memcpy(&u, p, 4);
+    const __m256i v = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(static_cast<int>(u)));
+    return reinterpret_cast<m4>(v) != 0;
+  }
+#endif
+  mask_of<D> m;
+  for (int l = 0; l < lanes<D>; ++l) m[l] = p[l] != 0 ? -1 : 0;
+  return m;
+}
 // {prev's last lane, cur's lanes 0 .. W - 2}: each lane's left neighbour in a run of blocks.
 inline d4 shift_in(d4 prev, d4 cur) { return __builtin_shufflevector(prev, cur, 3, 4, 5, 6); }
 #if HF_SIMD8
