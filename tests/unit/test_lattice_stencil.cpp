@@ -1,5 +1,6 @@
 // Unit tests of the stencil force kernel of the perfect lattice (lattice_stencil.hpp): the
-// lattice is recognised (and anything else is not), and the stencil pass gives the same bits
+// lattice is recognised (and anything else is not), its offsets name each particle's bonds in
+// the CSR order, and the stencil pass gives the same bits
 // as the two-pass CSR form (bond_forces + gather_bond_forces_max_dot) on random broken bonds,
 // walls, body force, fext and fixed particles, odd and even nx and ny, both row shifts, on
 // Serial and on Threads with 1 and 2 threads, in double and in float, with walls reaching into
@@ -16,6 +17,7 @@
 #include <cstdint>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "hydrofrac/core/bond_colouring.hpp"
@@ -176,6 +178,41 @@ TEST(LatticeStencil, BuildLatticeIsRecognised) {
   }
   const Lattice B = lattice_in_box(40, 40.0, 30.0, 1.0, 1.0);
   EXPECT_EQ(B.bonds.incidence().lattice.nx, 40);
+}
+
+// The lattice's own enumeration of each particle's bonds (for_each_bond on a LatticeStencil:
+// fixed offsets, what the edge columns and the top and bottom rows take) names the same bonds
+// and other ends, in the same order, as the CSR incidence, on every particle, both row shifts
+// (build_lattice's rows from the second on: row 0 then has shift 1).
+TEST(LatticeStencil, LatticeBondOrderIsTheCsrOrder) {
+  for (index_t nx : {2, 3, 4, 7, 10}) {
+    for (index_t ny : {2, 3, 4, 8, 9}) {
+      for (index_t shift0 : {0, 1}) {
+        LatticeSpec spec;
+        spec.nx = nx;
+        spec.ny = ny + shift0;
+        const Lattice full = build_lattice(spec);
+        BondStore b;  // rows shift0 .. of the built lattice
+        for (index_t e = 0; e < full.bonds.size(); ++e)
+          if (full.bonds.i[e] >= shift0 * nx)
+            b.add(full.bonds.i[e] - shift0 * nx, full.bonds.j[e] - shift0 * nx, 1.0, 1.0, 1.0);
+        b.build_incidence(nx * ny);
+        const IncidenceView inc = b.incidence();
+        ASSERT_EQ(inc.lattice.nx, nx);
+        ASSERT_EQ(inc.lattice.ny, ny);
+        ASSERT_EQ(inc.lattice.shift0, shift0);
+        const BondView bv = b.view();
+        for (index_t q = 0; q < nx * ny; ++q) {
+          std::vector<std::pair<index_t, index_t>> csr, lattice;
+          for_each_bond(bv, inc, q, [&](index_t e, index_t o) { csr.emplace_back(e, o); });
+          for_each_bond(bv, inc.lattice, q,
+                        [&](index_t e, index_t o) { lattice.emplace_back(e, o); });
+          ASSERT_EQ(lattice, csr) << "nx " << nx << " ny " << ny << " shift0 " << shift0
+                                  << " particle " << q;
+        }
+      }
+    }
+  }
 }
 
 TEST(LatticeStencil, OtherBondListsAreNotALattice) {

@@ -50,6 +50,13 @@ inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
   const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
   return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
 }
+// The same with its ends given, q and o either way round (the same bits: a difference only
+// changes sign), so that b.i, b.j are not read.
+template <class T>
+inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e, index_t q, index_t o) {
+  const T dx = p.x[o] - p.x[q], dy = p.y[o] - p.y[q];
+  return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
+}
 
 // Per-bond pass of the two-pass form: scale[e] = bond_scale(e). One value per bond: the
 // costly square root is taken once per bond, and the gather rebuilds the direction from
@@ -69,20 +76,20 @@ inline void add_nonspring_forces(ParticleViewT<T> p, const WallsT<T>& w, BodyFor
   fy = f.fy;
 }
 
-// The gather for particle q with scale_of(e) giving bond e's tension / length (the stored
-// scale[e] of pass 1, or bond_scale computed on the spot: the same bits).
-template <class T, class ScaleOf>
-inline void gather_particle_force_with(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+// The gather for particle q with scale_of(e, o) giving bond e's tension / length (o: its
+// other end; the stored scale[e] of pass 1, or bond_scale computed on the spot: the same
+// bits). `bonds`: as particle_force_at.
+template <class T, class Bonds, class ScaleOf>
+inline void gather_particle_force_with(ParticleViewT<T> p, BondViewT<T> b, Bonds bonds,
                                        ScaleOf scale_of, const WallsT<T>& w, BodyForceT<T> g,
                                        index_t q) {
   T fx = 0, fy = 0;
   const T xq = p.x[q], yq = p.y[q];
-  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-    const index_t e = inc.bond[c], o = other_end(b, e, q);
-    const T sc = scale_of(e);
+  for_each_bond(b, bonds, q, [&](index_t e, index_t o) {
+    const T sc = scale_of(e, o);
     fx += sc * (p.x[o] - xq);
     fy += sc * (p.y[o] - yq);
-  }
+  });
   add_nonspring_forces(p, w, g, q, xq, yq, fx, fy);
   p.fx[q] = fx;
   p.fy[q] = fy;
@@ -95,7 +102,8 @@ template <class T>
 inline void gather_particle_force(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                   const T* scale, const WallsT<T>& w, BodyForceT<T> g,
                                   index_t q) {
-  gather_particle_force_with(p, b, inc, [scale](index_t e) { return scale[e]; }, w, g, q);
+  gather_particle_force_with(
+      p, b, inc, [scale](index_t e, index_t) { return scale[e]; }, w, g, q);
 }
 
 template <class Space, class T>

@@ -3,10 +3,12 @@
 // over columns vectorises where the CSR gathers of lattice_forces.hpp do not. The same
 // per-bond formula (spring_scale) and summation order (increasing bond index) as
 // bond_forces + gather_bond_forces_max_dot: the same bits. Edge columns and the bottom and top
-// rows take the CSR gather. No bond-sized scratch: each bond's scale is computed once into a
-// tile on the stack (the up bonds of the row below a group of rows twice). In double, where
-// the target has AVX, the bulk rows run in explicit vectors (stencil_row_simd4.hpp), the same
-// bits again; elsewhere, and for the ends of a row, the two loops below that GCC vectorises.
+// rows take the gather one particle at a time, from the lattice's offsets (for_each_bond,
+// views.hpp: the CSR order without its index loads). No bond-sized scratch: each bond's scale
+// is computed once into a tile on the stack (the up bonds of the row below a group of rows
+// twice). In double, where the target has AVX, the bulk rows run in explicit vectors
+// (stencil_row_simd4.hpp), the same bits again; elsewhere, and for the ends of a row, the two
+// loops below that GCC vectorises.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -18,10 +20,6 @@
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
-
-constexpr index_t row_shift(LatticeStencil st, index_t j) { return st.shift0 ^ (j & 1); }
-// Index of the first bond of row j (bonds of row j: those whose lower end is in row j).
-constexpr index_t row_first_bond(LatticeStencil st, index_t j) { return j * (3 * st.nx - 2); }
 
 // Host check, serial: the bonds (ends bi < bj, n_bonds) are exactly the lattice st over
 // n_particles, in its bond order.
@@ -198,26 +196,27 @@ inline T free_max_range(ParticleViewT<T> p, index_t q0, index_t q1) {
 }
 
 // Net force into p.fx, p.fy on rows j0 .. j1 - 1 of the lattice inc.lattice (nx > 0): the
-// stencil in the bulk, the CSR gather (each bond's scale computed on the spot) on the bottom
-// and top rows and the two columns at either end of the others. The same bits as
+// stencil in the bulk, the gather one particle at a time (each bond's scale computed on the
+// spot; neighbours and bonds from the lattice's offsets: the CSR gather's order) on the
+// bottom and top rows and the two columns at either end of the others. The same bits as
 // bond_forces + gather_bond_forces. `lanes`: as stencil_bulk_forces.
 template <int lanes = simd4::widest_lanes, class T>
 inline void stencil_rows_forces(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                 const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
   const LatticeStencil st = inc.lattice;
-  auto csr = [&](index_t a, index_t z) {
+  auto one_by_one = [&](index_t a, index_t z) {
     for (index_t q = a; q < z; ++q)
       gather_particle_force_with(
-          p, b, inc, [=](index_t e) { return bond_scale(p, b, e); }, w, g, q);
+          p, b, st, [=](index_t e, index_t o) { return bond_scale(p, b, e, q, o); }, w, g, q);
   };
   const bool bulk_columns = st.nx > 4;
   for (index_t j = j0; j < j1; ++j) {
     const index_t row = j * st.nx;
     if (j == 0 || j == st.ny - 1 || !bulk_columns) {
-      csr(row, row + st.nx);
+      one_by_one(row, row + st.nx);
     } else {
-      csr(row, row + 2);
-      csr(row + st.nx - 2, row + st.nx);
+      one_by_one(row, row + 2);
+      one_by_one(row + st.nx - 2, row + st.nx);
     }
   }
   const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);

@@ -84,13 +84,13 @@ inline ParticleForce<T> finish_particle_force(ParticleViewT<T> p, const WallsT<T
 }
 
 // Net force on particle q at position (xq, yq) (others at their stored positions):
-// springs + walls + body force + external force. Used by the force pass and by SOR.
-template <class T>
-inline ParticleForce<T> particle_force_at(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
+// springs + walls + body force + external force. Used by the force pass and by SOR. `bonds`:
+// the IncidenceView, or on a perfect lattice its LatticeStencil (for_each_bond, views.hpp).
+template <class T, class Bonds>
+inline ParticleForce<T> particle_force_at(ParticleViewT<T> p, BondViewT<T> b, Bonds bonds,
                                           WallsT<T> w, BodyForceT<T> g, index_t q, T xq, T yq) {
   T fx = 0, fy = 0, ks = 0;
-  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-    const index_t e = inc.bond[c], o = other_end(b, e, q);
+  for_each_bond(b, bonds, q, [&](index_t e, index_t o) {
     const T dx = p.x[o] - xq, dy = p.y[o] - yq;
     const T len = std::sqrt(dx * dx + dy * dy);
     const bool broken = b.broken[e] != 0;
@@ -101,7 +101,7 @@ inline ParticleForce<T> particle_force_at(ParticleViewT<T> p, BondViewT<T> b, In
       fx += s * dx;
       fy += s * dy;
     }
-  }
+  });
   return finish_particle_force(p, w, g, q, xq, yq, fx, fy, ks);
 }
 

@@ -18,10 +18,11 @@ namespace hf {
 
 // One Gauss-Seidel pass over the `count` particles members[0..count) (sor_member_step on
 // each). Returns the largest displacement length [m]. On a perfect lattice (inc.lattice.nx
-// > 0), in double where the target has AVX, runs of members three columns apart in a bulk
-// row (a colour class of the triangular lattice's 3-colouring) move in vectors of `lanes`
-// lanes (sor_stencil_simd4.hpp; lanes = 1: member by member); on any other bond list four
-// members' forces are taken at a time (csr_force_simd4.hpp): the same bits.
+// > 0) each member's bonds come from the lattice's offsets (for_each_bond), and in double
+// where the target has AVX, runs of members three columns apart in a bulk row (a colour class
+// of the triangular lattice's 3-colouring) move in vectors of `lanes` lanes
+// (sor_stencil_simd4.hpp; lanes = 1: member by member); on any other bond list four members'
+// forces are taken at a time (csr_force_simd4.hpp): the same bits.
 template <int lanes = simd4::sor_lanes, class Space, class T>
 T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc, WallsT<T> w,
                    BodyForceT<T> g, const index_t* members, index_t count, T omega, T cap_fraction) {
@@ -43,10 +44,16 @@ T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
         T(0), MaxJoin{});
   }
 #endif
-  return parallel_reduce(
-      s, count,
-      [=](index_t m) { return sor_member_step(p, b, inc, w, g, members[m], omega, cap_fraction); },
-      T(0), MaxJoin{});
+  auto sweep = [&](auto bonds) {
+    return parallel_reduce(
+        s, count,
+        [=](index_t m) {
+          return sor_member_step(p, b, bonds, w, g, members[m], omega, cap_fraction);
+        },
+        T(0), MaxJoin{});
+  };
+  if (inc.lattice.nx > 0) return sweep(inc.lattice);
+  return sweep(inc);
 }
 
 // The two sums Polak-Ribiere needs from one preconditioner pass: F . z_new and F . z_old.

@@ -213,7 +213,7 @@ inline double sor_stencil_members(ParticleViewT<double> p, BondViewT<double> b,
         for (int l = 0; l < W; ++l) fold(moved[v][l]);
     } else {
       for (int l = 0; l < W * V; ++l)
-        fold(sor_member_step(p, b, inc, w, g, q + 3 * l, omega, cap_fraction));
+        fold(sor_member_step(p, b, st, w, g, q + 3 * l, omega, cap_fraction));
     }
     m += W * V;
     return true;
@@ -227,7 +227,7 @@ inline double sor_stencil_members(ParticleViewT<double> p, BondViewT<double> b,
           run(std::integral_constant<int, 1>{}, q, i, j))
         continue;
     }
-    fold(sor_member_step(p, b, inc, w, g, q, omega, cap_fraction));
+    fold(sor_member_step(p, b, st, w, g, q, omega, cap_fraction));
     ++m;
   }
   return acc;

@@ -67,13 +67,12 @@ inline T sor_move(ParticleViewT<T> p, const WallsT<T>& w, index_t q, ParticleFor
 }
 
 // The sor move of particle q (sor_move under its net force); fixed particles stay. Returns
-// the length of its move [m].
-template <class T>
-inline T sor_member_step(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
-                         const WallsT<T>& w, BodyForceT<T> g, index_t q, T omega,
-                         T cap_fraction) {
+// the length of its move [m]. `bonds`: as particle_force_at.
+template <class T, class Bonds>
+inline T sor_member_step(ParticleViewT<T> p, BondViewT<T> b, Bonds bonds, const WallsT<T>& w,
+                         BodyForceT<T> g, index_t q, T omega, T cap_fraction) {
   if (p.flags && (p.flags[q] & particle_fixed)) return T(0);
-  return sor_move(p, w, q, particle_force_at(p, b, inc, w, g, q, p.x[q], p.y[q]), omega,
+  return sor_move(p, w, q, particle_force_at(p, b, bonds, w, g, q, p.x[q], p.y[q]), omega,
                   cap_fraction);
 }
 

@@ -70,6 +70,53 @@ struct IncidenceView {
   LatticeStencil lattice{};
 };
 
+// Row j's shift s_j and the index of its first bond (row j's bonds: those whose lower end is in
+// row j).
+constexpr index_t row_shift(LatticeStencil st, index_t j) { return st.shift0 ^ (j & 1); }
+constexpr index_t row_first_bond(LatticeStencil st, index_t j) { return j * (3 * st.nx - 2); }
+
+// The index of particle (i, j)'s own bond d (0: to (i + 1, j), 1: to the up neighbour
+// (i - 1 + s_j, j + 1), 2: to (i + s_j, j + 1)); the bond must exist.
+[[gnu::always_inline]] constexpr index_t own_bond(LatticeStencil st, index_t i, index_t j,
+                                                 int d) {
+  const index_t s = row_shift(st, j);
+  const bool up = j + 1 < st.ny, east = i + 1 < st.nx, up_left = up && i - 1 + s >= 0;
+  // bonds of the particles before i in the row: 3 i - 1 + s_j (particle 0 owns 2 + s_j), in
+  // the top row one each
+  const index_t before = !up ? i : i > 0 ? 3 * i - 1 + s : 0;
+  return row_first_bond(st, j) + before + (d > 0 && east) + (d > 1 && up_left);
+}
+
+// f(e, o) for each bond e of particle q, o its other end, in increasing bond index (the CSR
+// order): from the incidence lists ...
+template <class T, class F>
+inline void for_each_bond(BondViewT<T> b, IncidenceView inc, index_t q, F&& f) {
+  for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
+    const index_t e = inc.bond[c];
+    f(e, other_end(b, e, q));
+  }
+}
+// ... or, the same pairs in the same order, from the perfect lattice st's fixed offsets (no
+// index loads: at the lattice's edges, where the stencil kernels take one particle at a
+// time, the incidence and bond-end arrays they do not otherwise read would miss the caches).
+// The bonds in increasing index: the up bonds of the two down neighbours, (i - 1 + s_j) then
+// (i + s_j), the one of the W neighbour, then q's own.
+template <class T, class F>
+[[gnu::always_inline]] inline void for_each_bond(BondViewT<T>, LatticeStencil st, index_t q,
+                                                 F&& f) {
+  const index_t nx = st.nx, j = q / nx, i = q - j * nx, s = row_shift(st, j);
+  if (j > 0) {
+    if (i - 1 + s >= 0) f(own_bond(st, i - 1 + s, j - 1, 2), q - nx - 1 + s);
+    if (i + s < nx) f(own_bond(st, i + s, j - 1, 1), q - nx + s);
+  }
+  if (i > 0) f(own_bond(st, i - 1, j, 0), q - 1);
+  if (i + 1 < nx) f(own_bond(st, i, j, 0), q + 1);
+  if (j + 1 < st.ny) {
+    if (i - 1 + s >= 0) f(own_bond(st, i, j, 1), q + nx - 1 + s);
+    if (i + s < nx) f(own_bond(st, i, j, 2), q + nx + s);
+  }
+}
+
 // Pressure grid: nodes (i, j), i in [0, nx), j in [0, ny), node (i, j) at
 // (x0 + i*dx, y0 + j*dx), stored row-major at j*nx + i.
 template <class T>
