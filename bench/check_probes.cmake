@@ -2,7 +2,7 @@
 # figures. Runs bench_foundation's roofline benchmarks (EXE) briefly and checks that it exits
 # cleanly and that every benchmark reports a core clock between 0.1 and 10 GHz (a chain the
 # compiler folded away would read thousands), 0.5 to 16 independent adds per cycle and a
-# triad bandwidth above 0.1 GB/s.
+# triad bandwidth above 0.1 GB/s, and on two threads a two-core clock of 0.05 to 10 GHz.
 execute_process(COMMAND ${EXE} --benchmark_filter=BM_roofline_triad --benchmark_min_time=0.01
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -29,5 +29,10 @@ foreach(line IN LISTS lines)
   # and no more than the widest cores' integer units.
   check_counter("${line}" core_adds_per_cycle 0.5 16)
   check_counter("${line}" roofline_GBs 0.1 1e9)
+  # on two threads also the slower of two clock probes run at once (half the clock when the
+  # two share one core)
+  if(line MATCHES "threads:2")
+    check_counter("${line}" two_core_GHz 0.05 10)
+  endif()
   message(STATUS "${line}")
 endforeach()

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "hydrofrac/exec/exec.hpp"
@@ -104,6 +105,14 @@ double core_clock_hz() { return add_rate(add_chain); }
 
 double core_add_streams_hz() { return add_rate(add_streams); }
 
+double two_core_clock_hz() {
+  double other = 0;
+  std::thread t([&] { other = core_clock_hz(); });
+  const double mine = core_clock_hz();
+  t.join();
+  return std::min(mine, other);
+}
+
 double triad_bandwidth(std::size_t n, int threads) {
   static std::mutex m;
   static std::map<std::pair<std::size_t, int>, double> cache;
@@ -133,6 +142,7 @@ void report_clock(benchmark::State& state) {
   if (hz <= 0) return;
   state.counters["core_GHz"] = hz * 1e-9;
   state.counters["core_adds_per_cycle"] = core_add_streams_hz() / hz;
+  if (hf::thread_count() >= 2) state.counters["two_core_GHz"] = two_core_clock_hz() * 1e-9;
 }
 
 ThreadScope::ThreadScope(int n) { hf::set_thread_count(n); }

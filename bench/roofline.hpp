@@ -28,16 +28,23 @@ double core_clock_hz();
 // The dependent chain does not see that sharing; a kernel held by its arithmetic does.
 double core_add_streams_hz();
 
+// core_clock_hz on two threads at once, the slower one's [Hz]: what the second core gives
+// while the first is busy too. On a shared VM the second vCPU can fall behind for minutes
+// (two-thread kernels then run as slowly as on one) while the first keeps its clock, which
+// core_clock_hz alone does not see.
+double two_core_clock_hz();
+
 // Publishes core_clock_hz() as the counter core_GHz and core_add_streams_hz() over it as
-// core_adds_per_cycle (nothing where the clock is 0). Benchmarks with no bandwidth to report
-// (time to solution, whole steps and runs) call it alone.
+// core_adds_per_cycle, and where the execution layer runs two or more threads
+// two_core_clock_hz() as two_core_GHz (nothing where the clock is 0). Benchmarks with no
+// bandwidth to report (time to solution, whole steps and runs) call it alone.
 void report_clock(benchmark::State& state);
 
 // Publishes, per iteration of `state`, the counters
 //   bytes_per_second (via SetBytesProcessed), items_per_second (via SetItemsProcessed),
 //   roofline_GBs  - the probe's bandwidth in the same configuration,
 //   bw_fraction   - achieved bytes/s over the probe's,
-//   core_GHz, core_adds_per_cycle - report_clock(), just after the timed loop.
+//   core_GHz, core_adds_per_cycle, two_core_GHz - report_clock(), just after the timed loop.
 // `bytes_per_item` is the minimal traffic the kernel must move per item (documented at
 // each benchmark); the probe runs at a size of `probe_doubles` per array.
 void report_bandwidth(benchmark::State& state, double items_per_iter, double bytes_per_item,

@@ -17,11 +17,14 @@ benchmark documents; GHz is the core's clock just after the benchmark (a chain o
 adds, one cycle each) and add/c the independent adds per cycle the thread got then (four
 chains: up to four on Zen 3, fewer when another thread shares the core's units, which the
 dependent chain does not see; on a shared VM either can change within minutes and sets the
-speed of every kernel held by its arithmetic). The targets are defined on a quiet machine: the
-run counts as quiet if every clock reading lies within 15 % of the lowest and every adds per
-cycle reading within 15 % of the highest. Ratios, not absolute times, are what carry between
-runs on a shared, noisy machine. Exit status 1 if a target fails (not if a benchmark is
-slower than baseline).
+speed of every kernel held by its arithmetic); 2-core, on two threads, the slower of two clock
+probes run at once (a shared VM's second core can fall short for minutes while the first
+keeps its clock: two-thread figures then run as slowly as on one thread, and the script names
+the benchmarks after which it read under 85 % of the median clock). The targets are defined
+on a quiet machine: the run counts as quiet if every clock reading lies within 15 % of the
+lowest and every adds per cycle reading within 15 % of the highest. Ratios, not absolute
+times, are what carry between runs on a shared, noisy machine. Exit status 1 if a target
+fails (not if a benchmark is slower than baseline).
 """
 import argparse
 import json
@@ -99,9 +102,27 @@ def readings(results, counter):
     return sorted(r["counters"][counter] for r in results.values() if counter in r["counters"])
 
 
+def short_second_core(results, median_clock):
+    """Name the benchmarks after which the second core fell short: two_core_GHz (the slower of
+    two clock probes run at once) under 85 % of the run's median one-core clock. Their
+    two-thread figures, and the two-thread targets judged on them, say more about the VM than
+    about the code. The quiet verdict above does not count them (it times one core)."""
+    two = {n: r["counters"]["two_core_GHz"] for n, r in results.items()
+           if "two_core_GHz" in r["counters"]}
+    if not two:
+        return
+    short = sorted(n for n, v in two.items() if v < 0.85 * median_clock)
+    print(f"  second core: the two-core clock probe read {min(two.values()):.2f}-"
+          f"{max(two.values()):.2f} GHz after {len(two)} benchmarks on two threads; "
+          + (f"short (< 85 % of the median clock) after {len(short)}:" if short else
+             "never short (all within 85 % of the median clock)"))
+    for n in short:
+        print(f"      {n} ({two[n]:.2f} GHz)")
+
+
 def table(results, baseline):
     print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}"
-          f" {'GHz':>5s} {'add/c':>5s}")
+          f" {'GHz':>5s} {'add/c':>5s} {'2-core':>6s}")
     for name in sorted(results):
         r = results[name]
         base = baseline.get(name)
@@ -111,6 +132,8 @@ def table(results, baseline):
         bw_txt = f"{bw:6.2f}" if bw is not None else ""
         probes = [r["counters"].get(c) for c in ("core_GHz", "core_adds_per_cycle")]
         probe_txt = " ".join(f"{v:5.2f}" if v is not None else " " * 5 for v in probes)
+        two = r["counters"].get("two_core_GHz")
+        probe_txt += f" {two:6.2f}" if two is not None else ""
         print(f"{name:72s} {fmt_time(r['real_time_ns']):>11s} {b_txt:>11s} {ratio:>8s} {bw_txt:>6s}"
               f" {probe_txt}")
 
@@ -257,6 +280,7 @@ def main():
               f"{clocks[0]:.2f}-{clocks[-1]:.2f} GHz over the run, median "
               f"{clocks[len(clocks) // 2]:.2f}{adds_txt}; {len(clocks)} benchmarks (quiet: "
               f"each within 15 %)")
+        short_second_core(results, clocks[len(clocks) // 2])
     failed = False
     for title, measured, ok in targets(results):
         mark = "  -  " if ok is None else ("PASS " if ok else "FAIL ")
