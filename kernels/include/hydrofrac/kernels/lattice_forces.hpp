@@ -43,19 +43,16 @@ inline T spring_scale(T len, T rest, T k, bool broken) {
   const T f = bond_tension(len, rest, k, broken);
   return len > T(0) ? f / len : T(0);
 }
-// spring_scale of bond e at the particles' stored positions.
-template <class T>
-inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
-  const index_t i = b.i[e], j = b.j[e];
-  const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-  return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
-}
-// The same with its ends given, q and o either way round (the same bits: a difference only
-// changes sign), so that b.i, b.j are not read.
+// spring_scale of bond e at the particles' stored positions. With its ends given, q and o
+// either way round (the same bits: a difference only changes sign), b.i and b.j are not read.
 template <class T>
 inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e, index_t q, index_t o) {
   const T dx = p.x[o] - p.x[q], dy = p.y[o] - p.y[q];
   return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
+}
+template <class T>
+inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
+  return bond_scale(p, b, e, b.i[e], b.j[e]);
 }
 
 // Per-bond pass of the two-pass form: scale[e] = bond_scale(e). One value per bond: the

@@ -76,7 +76,7 @@ template <class T>
 inline void stencil_own_scales(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st, index_t r,
                                index_t c0, index_t m, T* bf, T* se, T* sa, T* sb) {
   const index_t nx = st.nx, s = row_shift(st, r), row = r * nx;
-  const index_t e0 = row_first_bond(st, r) - 1 + s + 3 * c0;  // bond of c0 to its E neighbour
+  const index_t e0 = own_bond(st, c0, r, 0);
   const T* x = p.x;
   const T* y = p.y;
   const T* rest = b.rest;
@@ -155,7 +155,7 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
         constexpr index_t W = lanes;
         const index_t nb = (m - 2) / W;
         if (nb > 0) {
-          const index_t s = row_shift(st, r), e1 = row_first_bond(st, r) + 2 + s + 3 * c0;
+          const index_t s = row_shift(st, r), e1 = own_bond(st, c0 + 1, r, 0);
           stencil_own_scales(p, b, st, r, c0, 1, bf, se, sa, sb);
           auto blocks = [&](auto with_forces) {
             simd4::stencil_row_blocks<D, with_forces(), n>(p, b, st.nx, s, r * st.nx + c0, e1,

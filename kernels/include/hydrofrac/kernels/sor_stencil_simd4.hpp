@@ -73,8 +73,8 @@ template <class D, int V>
   // q's bonds: to W (eb), E (eb + 3), up (i - 1 + s) (eb + 4), up (i + s) (eb + 5); to its
   // down neighbours (i - 1 + s) (ed) and (i + s) (ed + 2), the up bonds of the row below.
   // Member q + 3 l's are 9 l further on.
-  const index_t eb = row_first_bond(st, j) - 4 + s + 3 * i;
-  const index_t ed = row_first_bond(st, j - 1) + 1 + (s ^ 1) + 3 * (i - 1 + s);
+  const index_t eb = own_bond(st, i - 1, j, 0);
+  const index_t ed = own_bond(st, i - 1 + s, j - 1, 2);
   const std::uint8_t* const brk = b.broken;
   std::uint64_t any_broken = 0;
 #pragma GCC unroll 16
