@@ -33,26 +33,31 @@ PressureGrid medium(index_t nx, index_t ny, double decades, unsigned seed) {
 
 double alpha_of(double dt) { return 1.0 * dt / (dx * dx); }  // D_max = 1 m^2/s
 
+// 33 x 29, whose y sweep eliminates its lines in the plain Thomas order, and 67 x 63, above
+// adi_twist_min_nodes, whose lines are eliminated from both ends.
 TEST(PressureExtremes, BackwardEulerSplittingMaximumPrinciple) {
-  for (double decades : {0.0, 3.0, 8.0})
-    for (double alpha : {1e-3, 1e-2, 1e-1, 0.5, 1.0, 10.0, 1e2, 1e3, 1e4, 1e6}) {
-      SCOPED_TRACE(::testing::Message() << "alpha " << alpha << " K decades " << decades);
-      PressureGrid g = medium(33, 29, decades, 11);
-      // Initial values in [0, 1]; west 0, east 1, south/north no-flow.
-      BoundaryConditions bc;
-      bc.west = SideBC::dirichlet(0.0);
-      bc.east = SideBC::dirichlet(1.0);
-      PressureSolverOptions opt;
-      opt.scheme = AdiScheme::backward_euler;
-      PressureSolver solver(fluid(), bc, {}, opt);
-      const double dt = alpha * dx * dx;
-      for (int s = 0; s < 20; ++s) {
-        solver.step(g.view(), dt, s * dt);
-        const auto [lo, hi] = std::minmax_element(g.P.begin(), g.P.end());
-        ASSERT_GE(*lo, -1e-13) << "step " << s;
-        ASSERT_LE(*hi, 1.0 + 1e-13) << "step " << s;
+  for (index_t nx : {33, 67})
+    for (double decades : {0.0, 3.0, 8.0})
+      for (double alpha : {1e-3, 1e-2, 1e-1, 0.5, 1.0, 10.0, 1e2, 1e3, 1e4, 1e6}) {
+        const index_t ny = nx == 33 ? 29 : 63;
+        SCOPED_TRACE(::testing::Message() << nx << " x " << ny << " alpha " << alpha
+                                          << " K decades " << decades);
+        PressureGrid g = medium(nx, ny, decades, 11);
+        // Initial values in [0, 1]; west 0, east 1, south/north no-flow.
+        BoundaryConditions bc;
+        bc.west = SideBC::dirichlet(0.0);
+        bc.east = SideBC::dirichlet(1.0);
+        PressureSolverOptions opt;
+        opt.scheme = AdiScheme::backward_euler;
+        PressureSolver solver(fluid(), bc, {}, opt);
+        const double dt = alpha * dx * dx;
+        for (int s = 0; s < 20; ++s) {
+          solver.step(g.view(), dt, s * dt);
+          const auto [lo, hi] = std::minmax_element(g.P.begin(), g.P.end());
+          ASSERT_GE(*lo, -1e-13) << "step " << s;
+          ASSERT_LE(*hi, 1.0 + 1e-13) << "step " << s;
+        }
       }
-    }
 }
 
 // M-norm sqrt(sum_free V phi beta v^2) (V: control area) of v = P - h Ly P (or of P when

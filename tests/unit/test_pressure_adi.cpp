@@ -59,22 +59,25 @@ Coeffs coefficients(PressureGrid& g, bool node_k) {
   return c;
 }
 
-// Reference: assemble the lines explicitly (dense loops) and solve with thomas_lines<1>.
+// Reference: assemble the lines explicitly (dense loops) and solve with thomas_lines<1>, in
+// long double: its rounding is not part of the difference the tests bound.
 std::vector<double> reference_sweep(const AdiSweepT<double>& s, const FixedValues<double>& vals,
                                     std::size_t m) {
-  std::vector<double> lo(m), di(m), up(m), r(m), scratch(2 * s.length);
+  using L = long double;
+  std::vector<L> lo(m), di(m), up(m), r(m), scratch(2 * s.length);
   for (index_t l = 0; l < s.count; ++l)
     for (index_t k = 0; k < s.length; ++k) {
       const std::ptrdiff_t n = l * s.line_stride + k * s.elem_stride;
-      const double wa = (k == 0 || k == s.length - 1) ? 0.5 : 1.0;
-      const double wc = (l == 0 || l == s.count - 1) ? 0.5 : 1.0;
-      const double te = k + 1 < s.length ? s.t_along[n] : 0.0;
-      const double tw = k > 0 ? (s.node_k ? s.t_along[n] : s.t_along[n - s.elem_stride]) : 0.0;
-      const double tn = l + 1 < s.count ? s.t_across[n] : 0.0;
-      const double ts = l > 0 ? (s.node_k ? s.t_across[n] : s.t_across[n - s.line_stride]) : 0.0;
-      const double pn = l + 1 < s.count ? s.p_in[n + s.line_stride] : 0.0;
-      const double ps = l > 0 ? s.p_in[n - s.line_stride] : 0.0;
-      const double hr = s.h * s.rc[n];
+      const L wa = (k == 0 || k == s.length - 1) ? 0.5 : 1.0;
+      const L wc = (l == 0 || l == s.count - 1) ? 0.5 : 1.0;
+      const L te = k + 1 < s.length ? s.t_along[n] : 0.0;
+      const L tw = k > 0 ? (s.node_k ? s.t_along[n] : s.t_along[n - s.elem_stride]) : 0.0;
+      const L tn = l + 1 < s.count ? s.t_across[n] : 0.0;
+      const L ts = l > 0 ? (s.node_k ? s.t_across[n] : s.t_across[n - s.line_stride]) : 0.0;
+      const L pn = l + 1 < s.count ? s.p_in[n + s.line_stride] : 0.0;
+      const L ps = l > 0 ? s.p_in[n - s.line_stride] : 0.0;
+      const L p = s.p_in[n];
+      const L hr = L(s.h) * s.rc[n];
       if (s.fixed[n]) {
         lo[n] = 0; up[n] = 0; di[n] = 1; r[n] = vals.v[s.fixed[n]];
         continue;
@@ -82,15 +85,14 @@ std::vector<double> reference_sweep(const AdiSweepT<double>& s, const FixedValue
       lo[n] = -hr * tw / wa;
       up[n] = -hr * te / wa;
       di[n] = 1 + hr * (te + tw) / wa;
-      r[n] = s.p_in[n] + s.theta * hr / wc * (tn * (pn - s.p_in[n]) - ts * (s.p_in[n] - ps)) +
-             s.hs * s.src[n];
+      r[n] = p + s.theta * hr / wc * (tn * (pn - p) - ts * (p - ps)) + L(s.hs) * s.src[n];
     }
   for (index_t l = 0; l < s.count; ++l) {
     const std::ptrdiff_t o = l * s.line_stride;
     thomas_lines<1>(1, s.length, 0, s.elem_stride, lo.data() + o, di.data() + o, up.data() + o,
                     r.data() + o, scratch.data());
   }
-  return r;
+  return std::vector<double>(r.begin(), r.end());
 }
 
 template <int W, class Space>
@@ -157,6 +159,39 @@ TEST(AdiHalfStep, MatchesAssembledThomasReference) {
   }
   // Lines of 512: whole 4 KiB, so the scratch pitch is padded by one cache line.
   check_sweeps<8>(512, 11, false, 1e-3, 1.0);
+  check_sweeps<4>(9, 2, false, 10.0, 1.0);  // lines of two rows
+  // From adi_twist_min_nodes nodes on, the y sweep's lines are eliminated from both ends
+  // towards their middle row: odd and even lengths, lines of three rows, three lines.
+  for (double h : {1e-3, 10.0}) {
+    check_sweeps<8>(70, 65, false, h, 1.0);
+    check_sweeps<4>(64, 64, true, h, 1.0);
+    check_sweeps<1>(2100, 3, false, h, 0.0);
+    check_sweeps<8>(3, 2100, false, h, 1.0);
+  }
+}
+
+TEST(AdiHalfStep, LinesOfOneRow) {
+  // The y sweep of row 0 of a grid alone: each node's own equation (length 1).
+  PressureGrid g = random_grid(9, 2, 5);
+  Coeffs c = coefficients(g, false);
+  AdiSweepT<double> s = adi_sweep_y(c.view(9, 2, false), static_cast<const double*>(g.P.data()),
+                                    static_cast<double*>(nullptr));
+  s.length = 1;
+  s.h = 1e-3; s.theta = 1.0; s.hs = 1e-3;
+  FixedValues<double> vals;
+  EXPECT_EQ(adi_meet_row(s.count, s.length), 0);
+  EXPECT_LT(max_rel(fused_sweep<1>(Serial{}, s, vals, 9, 3), reference_sweep(s, vals, 9)), 1e-12);
+}
+
+TEST(AdiHalfStep, LinesMeetAtTheirMiddleRowFromTheThresholdOn) {
+  EXPECT_EQ(adi_twist_min_nodes, 4096);  // the sizes above and in the test before
+  EXPECT_EQ(adi_meet_row(17, 23), 22);   // the plain order: from row 0 to the last
+  EXPECT_EQ(adi_meet_row(60, 68), 67);   // 4080 nodes
+  EXPECT_EQ(adi_meet_row(64, 64), 32);
+  EXPECT_EQ(adi_meet_row(70, 65), 32);
+  EXPECT_EQ(adi_meet_row(2100, 3), 1);
+  EXPECT_EQ(adi_meet_row(3, 2100), 1050);
+  EXPECT_EQ(adi_meet_row(4096, 2), 1);  // lines of two rows: nothing to meet between
 }
 
 // The x sweep's entries pass in explicit vectors of four and (with AVX-512) eight rows gives

@@ -219,16 +219,29 @@ constexpr std::ptrdiff_t adi_separate_pitch(index_t length) {
   return 8 * (lines | 1);
 }
 
+// The row where the elimination of a y sweep's `count` lines of `length` rows meets: from
+// adi_twist_min_nodes nodes on their middle row, length / 2 (the lines are eliminated from
+// both ends, a twisted factorisation), so that two threads can each stream whole rows, the
+// rows above and below it; smaller sweeps length - 1, the plain Thomas order (from row 0
+// down to the last row). It depends on the sizes only: the same bits on any thread count.
+inline constexpr long long adi_twist_min_nodes = 4096;
+constexpr index_t adi_meet_row(index_t count, index_t length) {
+  return length >= 3 && static_cast<long long>(count) * length >= adi_twist_min_nodes
+             ? length / 2
+             : std::max<index_t>(length - 1, 0);
+}
+
 // Scratch adi_half_step<W> needs for the sweep `s` split into `slots` work items: for
-// adjacent lines (line_stride == 1, the y sweep) one eliminated upper diagonal per unknown
-// plus one value per line (the eliminated right-hand side is kept in p_out); for separate
-// lines (the x sweep) 3 * W * adi_separate_pitch(length) values per item (the row entries of
-// W lines, which the elimination then overwrites, kept out of the strided grid arrays).
+// adjacent lines (line_stride == 1, the y sweep) one eliminated coefficient per unknown
+// plus two values per line (the e/pivot of either end's elimination; the eliminated
+// right-hand side is kept in p_out); for separate lines (the x sweep) 3 * W *
+// adi_separate_pitch(length) values per item (the row entries of W lines, which the
+// elimination then overwrites, kept out of the strided grid arrays).
 template <int W>
 constexpr std::ptrdiff_t adi_scratch_size(index_t count, index_t length,
                                           std::ptrdiff_t line_stride, index_t slots) {
   return line_stride == 1
-             ? static_cast<std::ptrdiff_t>(count) * (length + 1)
+             ? static_cast<std::ptrdiff_t>(count) * (length + 2)
              : 3 * W * adi_separate_pitch(length) * (slots > 1 ? slots : 1);
 }
 template <int W, class T>
@@ -312,56 +325,129 @@ inline void adi_eliminate(const AdiEntries<T>& a, T gp_prev, T dp, T& c, T& gp, 
   d = r * inv;
 }
 
-// Calls f(k, first_tag, last_tag) for k = 0 .. len-1 with compile-time end flags.
-template <class F>
-inline void for_line_rows(index_t len, F&& f) {
-  using yes = std::true_type;
-  using no = std::false_type;
-  if (len == 1) {
-    f(index_t(0), yes{}, yes{});
-    return;
-  }
-  f(index_t(0), yes{}, no{});
-  for (index_t k = 1; k < len - 1; ++k) f(k, no{}, no{});
-  f(len - 1, no{}, yes{});
-}
-
 // Adjacent lines (line_stride == 1, the y sweep): lines l0 .. l0+nw-1 eliminated together,
 // row by row, each row one unit-stride vectorised loop over the lines (streams like
-// STREAM). cw holds the eliminated upper diagonal c[k*nw + w] and e/pivot of each line (nw
-// values after them); the eliminated right-hand side is kept in p_out. Edge: the group is
-// the sweep's first or last line alone.
+// STREAM). The elimination runs from both ends of the lines towards the meet row m
+// (adi_meet_row; a twisted factorisation): rows 0 .. m-1 from row 0 down (Up = false) and
+// rows length-1 .. m+1 from the last row up (Up = true), each from the entries of
+// adi_entries, the upward one with the roles of aw and ae swapped. Then row m from both
+// eliminated neighbours (meet), then the back substitution outwards from it (substitute).
+// Rows walked upwards are walked from their last line to their first, so that the arrays
+// stream downwards without a break (up the rows but along each row, a stream broke at
+// every row: 1.2x slower, 24 December).
+// With m = length - 1 there are no rows below m: the plain Thomas order. cw holds the
+// eliminated coefficient c[k*nw + w] of each row (towards row m) and, after them, the two
+// ends' e/pivot of each line (nw values each); the eliminated right-hand side is kept in
+// p_out. Edge: the group is the sweep's first or last line alone.
 template <bool Edge, class T>
-inline void adi_rows_adjacent(const AdiSweepT<T>& s, index_t l0, index_t nw, T* cw) {
-  const index_t len = s.length;
-  const std::ptrdiff_t es = s.elem_stride;
-  const std::ptrdiff_t wofs = s.node_k ? 0 : es, sofs = s.node_k ? 0 : 1;
-  const T nk = s.node_k ? T(1) : T(0);
-  const AcrossMask<T> m =
+struct AdjacentLines {
+  const AdiSweepT<T>& s;
+  index_t l0, nw;
+  T* cw;
+  std::ptrdiff_t es = s.elem_stride;
+  std::ptrdiff_t wofs = s.node_k ? 0 : es, sofs = s.node_k ? 0 : 1;
+  T nk = s.node_k ? T(1) : T(0);
+  AcrossMask<T> mask =
       Edge ? across_mask(s, l0, 1) : AcrossMask<T>{s.theta, T(1), T(1), 1, 1};
-  T* const gp_ = cw + static_cast<std::ptrdiff_t>(nw) * len;
-  for_line_rows(len, [&](index_t k, auto first_tag, auto last_tag) {
-    constexpr bool first = decltype(first_tag)::value, last = decltype(last_tag)::value;
-    const std::ptrdiff_t bk = static_cast<std::ptrdiff_t>(l0) + k * es;
-    T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * nw;
+
+  std::ptrdiff_t row(index_t k) const { return static_cast<std::ptrdiff_t>(l0) + k * es; }
+  T* c(index_t k) const { return cw + static_cast<std::ptrdiff_t>(k) * nw; }
+  T* gp(bool up) const { return cw + static_cast<std::ptrdiff_t>(nw) * (s.length + up); }
+  template <bool First, bool Last>
+  AdiEntries<T> entries(std::ptrdiff_t n, T held) const {
+    return adi_entries<First, Last, Edge>(s, n, held, mask, 1, wofs, sofs, nk);
+  }
+
+  // One row of the elimination: row k from the row eliminated before it (k - 1 going down,
+  // k + 1 going up). First: the line's first (going down) or last (going up) row.
+  template <bool Up, bool First>
+  void eliminate_row(index_t k) const {
+    const std::ptrdiff_t bk = row(k);
+    T* __restrict ck = c(k);
     T* __restrict d = s.p_out + bk;
-    const T* __restrict dprev = first ? d : d - es;  // (not read on the first row)
-    T* __restrict gp = gp_;
+    const T* __restrict dprev = First ? d : (Up ? d + es : d - es);  // (not read on First)
+    T* __restrict g = gp(Up);
+    auto step = [&](index_t w) __attribute__((always_inline)) {
+      AdiEntries<T> a = entries<!Up && First, Up && First>(bk + w, d[w]);
+      if constexpr (Up) a = {a.rh, a.aw, a.ae};
+      adi_eliminate<First>(a, First ? T(0) : g[w], First ? T(0) : dprev[w], ck[w], g[w], d[w]);
+    };
+    if constexpr (Up) {
+#pragma omp simd
+      for (index_t w = nw - 1; w >= 0; --w) step(w);
+    } else {
+#pragma omp simd
+      for (index_t w = 0; w < nw; ++w) step(w);
+    }
+  }
+  void eliminate(bool up, index_t mr) const {
+    const index_t len = s.length;
+    if (up) {
+      if (mr >= len - 1) return;
+      eliminate_row<true, true>(len - 1);
+      for (index_t k = len - 2; k > mr; --k) eliminate_row<true, false>(k);
+    } else if (mr > 0) {
+      eliminate_row<false, true>(0);
+      for (index_t k = 1; k < mr; ++k) eliminate_row<false, false>(k);
+    }
+  }
+  // Row mr from the rows eliminated above and below it, its solution into p_out.
+  void meet(index_t mr) const {
+    const std::ptrdiff_t bk = row(mr);
+    T* __restrict x = s.p_out + bk;
+    if (mr == 0) {  // a line of one row
+#pragma omp simd
+      for (index_t w = 0; w < nw; ++w) {
+        T c, g;
+        adi_eliminate<true>(entries<true, true>(bk + w, x[w]), T(0), T(0), c, g, x[w]);
+      }
+      return;
+    }
+    const T* __restrict dt = x - es;
+    const T* __restrict gt = gp(false);
+    if (mr == s.length - 1) {  // the last row: the plain order's last elimination step
+      T* __restrict ck = c(mr);
+#pragma omp simd
+      for (index_t w = 0; w < nw; ++w) {
+        const AdiEntries<T> a = entries<false, true>(bk + w, x[w]);
+        T g;
+        adi_eliminate<false>(a, gt[w], dt[w], ck[w], g, x[w]);
+      }
+      return;
+    }
+    // -aw x[m-1] + (1 + aw + ae) x[m] - ae x[m+1] = rh with x[m -/+ 1] = d + c x[m] and
+    // 1 - c = e/pivot of either neighbour: the pivot 1 + aw gt + ae gb >= 1, no cancellation.
+    const T* __restrict db = x + es;
+    const T* __restrict gb = gp(true);
 #pragma omp simd
     for (index_t w = 0; w < nw; ++w) {
-      const AdiEntries<T> a = adi_entries<first, last, Edge>(s, bk + w, d[w], m, 1, wofs, sofs, nk);
-      adi_eliminate<first>(a, first ? T(0) : gp[w], first ? T(0) : dprev[w], c[w], gp[w], d[w]);
+      const AdiEntries<T> a = entries<false, false>(bk + w, x[w]);
+      const T inv = T(1) / (T(1) + a.aw * gt[w] + a.ae * gb[w]);
+      x[w] = (a.rh + a.aw * dt[w] + a.ae * db[w]) * inv;
     }
-  });
-  // Back substitution; the last row's eliminated rhs is already its solution.
-  for (index_t k = len - 2; k >= 0; --k) {
-    const T* __restrict c = cw + static_cast<std::ptrdiff_t>(k) * nw;
-    T* __restrict x = s.p_out + static_cast<std::ptrdiff_t>(l0) + k * es;
-    const T* __restrict xn = x + es;
-#pragma omp simd
-    for (index_t w = 0; w < nw; ++w) x[w] = x[w] + c[w] * xn[w];
   }
-}
+  // Back substitution outwards from row mr: x[k] = d[k] + c[k] x[k -/+ 1].
+  void substitute(bool up, index_t mr) const {
+    if (up) {
+      for (index_t k = mr + 1; k < s.length; ++k) substitute_row<true>(k);
+    } else {
+      for (index_t k = mr - 1; k >= 0; --k) substitute_row<false>(k);
+    }
+  }
+  template <bool Up>
+  void substitute_row(index_t k) const {
+    const T* __restrict ck = c(k);
+    T* __restrict x = s.p_out + row(k);
+    const T* __restrict xn = x + (Up ? -es : es);
+    if constexpr (Up) {
+#pragma omp simd
+      for (index_t w = 0; w < nw; ++w) x[w] = x[w] + ck[w] * xn[w];
+    } else {
+#pragma omp simd
+      for (index_t w = nw - 1; w >= 0; --w) x[w] = x[w] + ck[w] * xn[w];
+    }
+  }
+};
 
 #if HF_SIMD4
 // The elimination and back substitution of adi_rows_separate for a full group of W = 4 G
@@ -599,47 +685,73 @@ inline void adi_separate_group(const AdiSweepT<T>& s, index_t l0, T* cw) {
   else adi_rows_separate<W, false>(s, l0, nw, cw);
 }
 
+// f(edge_tag, l, nw, cw) for the groups of the adjacent lines a .. b-1 (their scratch from
+// scratch + a * per_line): the sweep's first and last lines each alone (Edge: masked
+// neighbours), the others together.
+template <class T, class F>
+inline void for_adjacent_groups(const AdiSweepT<T>& s, index_t a, index_t b, T* scratch, F&& f) {
+  const std::ptrdiff_t per_line = static_cast<std::ptrdiff_t>(s.length) + 2;
+  T* cw = scratch + a * per_line;
+  if (a < b && a == 0) {
+    f(std::true_type{}, index_t(0), index_t(1), cw);
+    cw += per_line;
+    ++a;
+  }
+  const bool last = a < b && b == s.count;
+  if (last) --b;
+  if (a < b) {
+    f(std::false_type{}, a, b - a, cw);
+    cw += (b - a) * per_line;
+  }
+  if (last) f(std::true_type{}, b, index_t(1), cw);
+}
+
 }  // namespace detail
 
 // The fused half step: the coefficients of each row are formed on the fly. Separate lines
 // (the x sweep) are eliminated W at a time in lockstep, adjacent lines (the y sweep) all of
 // a work item's lines together, row by row. The lines are dealt in contiguous runs to
-// `slots` work items (adjacent lines: at most one per thread, since wider rows stream
-// better), each with its own part of `scratch` (adi_scratch_size<W>(s, slots) values).
+// `slots` work items, each with its own part of `scratch` (adi_scratch_size<W>(s, slots)
+// values). Adjacent lines: at most one run per thread, since wider rows stream better; where
+// the lines meet at their middle row (adi_meet_row) each run is two work items, the rows
+// above and below it, so that two threads each stream whole rows (three launches: the two
+// eliminations, the meet row, the two back substitutions).
 // Bit-identical for any space, thread count and slot count.
 template <int W, class Space, class T>
 void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
   static_assert(W >= 1);
   if (s.count <= 0 || s.length <= 0) return;
-  const bool adjacent = s.line_stride == 1;
-  const index_t unit = adjacent ? 1 : W;  // lines are dealt in whole groups of `unit`
-  const index_t groups = (s.count + unit - 1) / unit;
-  if (adjacent) slots = std::min<index_t>(slots, std::max(1, thread_count()));
-  slots = std::max<index_t>(1, std::min(slots, groups));
+  [[maybe_unused]] bool big = true;  // Threads: parallel from space.min_parallel nodes on
   if constexpr (std::is_same_v<Space, Threads>)
-    space.min_parallel =
-        static_cast<long long>(s.count) * s.length >= space.min_parallel ? 0 : slots + 1;
+    big = static_cast<long long>(s.count) * s.length >= space.min_parallel;
+  if (s.line_stride == 1) {
+    const index_t mr = adi_meet_row(s.count, s.length);
+    const index_t halves = mr < s.length - 1 ? 2 : 1;
+    const index_t runs = std::clamp<index_t>(
+        std::min<index_t>(slots, std::max(1, thread_count())) / halves, 1, s.count);
+    const index_t items = runs * halves;
+    if constexpr (std::is_same_v<Space, Threads>) space.min_parallel = big ? 0 : items + 1;
+    // f(lines) for each group of adjacent lines of run r.
+    auto each_run = [=](index_t r, auto&& f) {
+      const index_t a = part_begin(s.count, runs, r), b = part_begin(s.count, runs, r + 1);
+      detail::for_adjacent_groups(s, a, b, scratch, [&](auto edge, index_t l, index_t nw, T* cw) {
+        f(detail::AdjacentLines<decltype(edge)::value, T>{s, l, nw, cw});
+      });
+    };
+    parallel_for(space, items, [=](index_t q) {
+      each_run(q / halves, [&](const auto& g) { g.eliminate(q % halves == 1, mr); });
+    });
+    parallel_for(space, runs, [=](index_t r) { each_run(r, [&](const auto& g) { g.meet(mr); }); });
+    parallel_for(space, items, [=](index_t q) {
+      each_run(q / halves, [&](const auto& g) { g.substitute(q % halves == 1, mr); });
+    });
+    return;
+  }
+  const index_t groups = (s.count + W - 1) / W;  // lines are dealt in whole groups of W
+  slots = std::max<index_t>(1, std::min(slots, groups));
+  if constexpr (std::is_same_v<Space, Threads>) space.min_parallel = big ? 0 : slots + 1;
   parallel_for(space, slots, [=](index_t q) {
     const index_t g0 = part_begin(groups, slots, q), g1 = part_begin(groups, slots, q + 1);
-    if (adjacent) {
-      // Lines a .. b-1; the sweep's first and last lines each alone (masked neighbours).
-      index_t a = g0, b = g1;
-      const std::ptrdiff_t per_line = static_cast<std::ptrdiff_t>(s.length) + 1;
-      T* cw = scratch + a * per_line;
-      if (a < b && a == 0) {
-        detail::adi_rows_adjacent<true>(s, 0, 1, cw);
-        cw += per_line;
-        ++a;
-      }
-      const bool last = a < b && b == s.count;
-      if (last) --b;
-      if (a < b) {
-        detail::adi_rows_adjacent<false>(s, a, b - a, cw);
-        cw += (b - a) * per_line;
-      }
-      if (last) detail::adi_rows_adjacent<true>(s, b, 1, cw);
-      return;
-    }
     T* cw = detail::separate_scratch<W>(s, scratch, q);
     for (index_t g = g0; g < g1; ++g) detail::adi_separate_group<W>(s, g * W, cw);
   });
