@@ -34,7 +34,7 @@ PressureGrid medium(index_t nx, index_t ny, double decades, unsigned seed) {
 double alpha_of(double dt) { return 1.0 * dt / (dx * dx); }  // D_max = 1 m^2/s
 
 // 33 x 29, whose y sweep eliminates its lines in the plain Thomas order, and 67 x 63, above
-// adi_twist_min_nodes, whose lines are eliminated from both ends.
+// tridiag_twist_min_unknowns, whose lines are eliminated from both ends.
 TEST(PressureExtremes, BackwardEulerSplittingMaximumPrinciple) {
   for (index_t nx : {33, 67})
     for (double decades : {0.0, 3.0, 8.0})

@@ -160,7 +160,7 @@ TEST(AdiHalfStep, MatchesAssembledThomasReference) {
   // Lines of 512: whole 4 KiB, so the scratch pitch is padded by one cache line.
   check_sweeps<8>(512, 11, false, 1e-3, 1.0);
   check_sweeps<4>(9, 2, false, 10.0, 1.0);  // lines of two rows
-  // From adi_twist_min_nodes nodes on, the y sweep's lines are eliminated from both ends
+  // From tridiag_twist_min_unknowns nodes on, the y sweep's lines are eliminated from both ends
   // towards their middle row: odd and even lengths, lines of three rows, three lines.
   for (double h : {1e-3, 10.0}) {
     check_sweeps<8>(70, 65, false, h, 1.0);
@@ -179,19 +179,8 @@ TEST(AdiHalfStep, LinesOfOneRow) {
   s.length = 1;
   s.h = 1e-3; s.theta = 1.0; s.hs = 1e-3;
   FixedValues<double> vals;
-  EXPECT_EQ(adi_meet_row(s.count, s.length), 0);
+  EXPECT_EQ(tridiag_meet_row(s.count, s.length), 0);
   EXPECT_LT(max_rel(fused_sweep<1>(Serial{}, s, vals, 9, 3), reference_sweep(s, vals, 9)), 1e-12);
-}
-
-TEST(AdiHalfStep, LinesMeetAtTheirMiddleRowFromTheThresholdOn) {
-  EXPECT_EQ(adi_twist_min_nodes, 4096);  // the sizes above and in the test before
-  EXPECT_EQ(adi_meet_row(17, 23), 22);   // the plain order: from row 0 to the last
-  EXPECT_EQ(adi_meet_row(60, 68), 67);   // 4080 nodes
-  EXPECT_EQ(adi_meet_row(64, 64), 32);
-  EXPECT_EQ(adi_meet_row(70, 65), 32);
-  EXPECT_EQ(adi_meet_row(2100, 3), 1);
-  EXPECT_EQ(adi_meet_row(3, 2100), 1050);
-  EXPECT_EQ(adi_meet_row(4096, 2), 1);  // lines of two rows: nothing to meet between
 }
 
 // The x sweep's entries pass in explicit vectors of four and (with AVX-512) eight rows gives

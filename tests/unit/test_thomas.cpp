@@ -161,6 +161,23 @@ TEST(ThomasLines, MatchesPivotingReferenceOnColumns) {
   check_all<8>(67, 41, true, 0, 7);
   check_all<16>(100, 29, true, 7, 8);
   check_all<32>(70, 64, true, 1, 9);
+  // Batches of tridiag_twist_min_unknowns or more meet at their middle row: odd and even
+  // lengths, lines of three rows, three lines.
+  check_all<1>(64, 64, true, 0, 14);
+  check_all<8>(61, 73, true, 3, 15);
+  check_all<4>(2100, 3, true, 0, 16);
+  check_all<1>(3, 2100, true, 1, 17);
+}
+
+TEST(ThomasLines, AdjacentLinesMeetAtTheirMiddleRowFromTheThresholdOn) {
+  EXPECT_EQ(tridiag_twist_min_unknowns, 4096);  // the sizes of the tests here and of the ADI
+  EXPECT_EQ(tridiag_meet_row(17, 23), 22);   // the plain order: from row 0 to the last
+  EXPECT_EQ(tridiag_meet_row(60, 68), 67);   // 4080 nodes
+  EXPECT_EQ(tridiag_meet_row(64, 64), 32);
+  EXPECT_EQ(tridiag_meet_row(70, 65), 32);
+  EXPECT_EQ(tridiag_meet_row(2100, 3), 1);
+  EXPECT_EQ(tridiag_meet_row(3, 2100), 1050);
+  EXPECT_EQ(tridiag_meet_row(4096, 2), 1);  // lines of two rows: nothing to meet between
 }
 
 TEST(ThomasLines, ShortAndSingleLines) {
@@ -170,7 +187,8 @@ TEST(ThomasLines, ShortAndSingleLines) {
 }
 
 // The two orders (adjacent lines row by row, separate lines in lockstep) do the same
-// arithmetic per line: the same systems laid out as rows and as columns give the same bits.
+// arithmetic per line: the same systems laid out as rows and as columns give the same bits
+// (below tridiag_twist_min_unknowns: 1710 unknowns).
 TEST(ThomasLines, RowsAndColumnsOrdersGiveTheSameBits) {
   const index_t count = 45, length = 38;
   const Batch r = random_batch(count, length, false, 0, 13);

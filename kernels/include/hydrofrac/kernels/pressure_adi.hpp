@@ -18,6 +18,7 @@
 
 #include "hydrofrac/exec/exec.hpp"
 #include "hydrofrac/kernels/simd4.hpp"
+#include "hydrofrac/kernels/thomas.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
@@ -219,18 +220,6 @@ constexpr std::ptrdiff_t adi_separate_pitch(index_t length) {
   return 8 * (lines | 1);
 }
 
-// The row where the elimination of a y sweep's `count` lines of `length` rows meets: from
-// adi_twist_min_nodes nodes on their middle row, length / 2 (the lines are eliminated from
-// both ends, a twisted factorisation), so that two threads can each stream whole rows, the
-// rows above and below it; smaller sweeps length - 1, the plain Thomas order (from row 0
-// down to the last row). It depends on the sizes only: the same bits on any thread count.
-inline constexpr long long adi_twist_min_nodes = 4096;
-constexpr index_t adi_meet_row(index_t count, index_t length) {
-  return length >= 3 && static_cast<long long>(count) * length >= adi_twist_min_nodes
-             ? length / 2
-             : std::max<index_t>(length - 1, 0);
-}
-
 // Scratch adi_half_step<W> needs for the sweep `s` split into `slots` work items: for
 // adjacent lines (line_stride == 1, the y sweep) one eliminated coefficient per unknown
 // plus two values per line (the e/pivot of either end's elimination; the eliminated
@@ -328,13 +317,11 @@ inline void adi_eliminate(const AdiEntries<T>& a, T gp_prev, T dp, T& c, T& gp, 
 // Adjacent lines (line_stride == 1, the y sweep): lines l0 .. l0+nw-1 eliminated together,
 // row by row, each row one unit-stride vectorised loop over the lines (streams like
 // STREAM). The elimination runs from both ends of the lines towards the meet row m
-// (adi_meet_row; a twisted factorisation): rows 0 .. m-1 from row 0 down (Up = false) and
+// (tridiag_meet_row; a twisted factorisation): rows 0 .. m-1 from row 0 down (Up = false) and
 // rows length-1 .. m+1 from the last row up (Up = true), each from the entries of
 // adi_entries, the upward one with the roles of aw and ae swapped. Then row m from both
 // eliminated neighbours (meet), then the back substitution outwards from it (substitute).
-// Rows walked upwards are walked from their last line to their first, so that the arrays
-// stream downwards without a break (up the rows but along each row, a stream broke at
-// every row: 1.2x slower, 24 December).
+// Rows walked upwards run along the row backwards (along_row).
 // With m = length - 1 there are no rows below m: the plain Thomas order. cw holds the
 // eliminated coefficient c[k*nw + w] of each row (towards row m) and, after them, the two
 // ends' e/pivot of each line (nw values each); the eliminated right-hand side is kept in
@@ -372,25 +359,9 @@ struct AdjacentLines {
       if constexpr (Up) a = {a.rh, a.aw, a.ae};
       adi_eliminate<First>(a, First ? T(0) : g[w], First ? T(0) : dprev[w], ck[w], g[w], d[w]);
     };
-    if constexpr (Up) {
-#pragma omp simd
-      for (index_t w = nw - 1; w >= 0; --w) step(w);
-    } else {
-#pragma omp simd
-      for (index_t w = 0; w < nw; ++w) step(w);
-    }
+    along_row<Up>(nw, step);
   }
-  void eliminate(bool up, index_t mr) const {
-    const index_t len = s.length;
-    if (up) {
-      if (mr >= len - 1) return;
-      eliminate_row<true, true>(len - 1);
-      for (index_t k = len - 2; k > mr; --k) eliminate_row<true, false>(k);
-    } else if (mr > 0) {
-      eliminate_row<false, true>(0);
-      for (index_t k = 1; k < mr; ++k) eliminate_row<false, false>(k);
-    }
-  }
+  void eliminate(bool up, index_t mr) const { eliminate_towards(*this, up, mr, s.length); }
   // Row mr from the rows eliminated above and below it, its solution into p_out.
   void meet(index_t mr) const {
     const std::ptrdiff_t bk = row(mr);
@@ -427,25 +398,15 @@ struct AdjacentLines {
     }
   }
   // Back substitution outwards from row mr: x[k] = d[k] + c[k] x[k -/+ 1].
-  void substitute(bool up, index_t mr) const {
-    if (up) {
-      for (index_t k = mr + 1; k < s.length; ++k) substitute_row<true>(k);
-    } else {
-      for (index_t k = mr - 1; k >= 0; --k) substitute_row<false>(k);
-    }
-  }
+  void substitute(bool up, index_t mr) const { substitute_from(*this, up, mr, s.length); }
   template <bool Up>
   void substitute_row(index_t k) const {
     const T* __restrict ck = c(k);
     T* __restrict x = s.p_out + row(k);
     const T* __restrict xn = x + (Up ? -es : es);
-    if constexpr (Up) {
-#pragma omp simd
-      for (index_t w = 0; w < nw; ++w) x[w] = x[w] + ck[w] * xn[w];
-    } else {
-#pragma omp simd
-      for (index_t w = nw - 1; w >= 0; --w) x[w] = x[w] + ck[w] * xn[w];
-    }
+    along_row<!Up>(nw, [&](index_t w) __attribute__((always_inline)) {
+      x[w] = x[w] + ck[w] * xn[w];
+    });
   }
 };
 
@@ -713,9 +674,8 @@ inline void for_adjacent_groups(const AdiSweepT<T>& s, index_t a, index_t b, T* 
 // a work item's lines together, row by row. The lines are dealt in contiguous runs to
 // `slots` work items, each with its own part of `scratch` (adi_scratch_size<W>(s, slots)
 // values). Adjacent lines: at most one run per thread, since wider rows stream better; where
-// the lines meet at their middle row (adi_meet_row) each run is two work items, the rows
-// above and below it, so that two threads each stream whole rows (three launches: the two
-// eliminations, the meet row, the two back substitutions).
+// the lines meet at their middle row (tridiag_meet_row) each run is two work items, the rows
+// above and below it, so that two threads each stream whole rows (detail::adjacent_phases).
 // Bit-identical for any space, thread count and slot count.
 template <int W, class Space, class T>
 void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
@@ -725,26 +685,17 @@ void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
   if constexpr (std::is_same_v<Space, Threads>)
     big = static_cast<long long>(s.count) * s.length >= space.min_parallel;
   if (s.line_stride == 1) {
-    const index_t mr = adi_meet_row(s.count, s.length);
-    const index_t halves = mr < s.length - 1 ? 2 : 1;
-    const index_t runs = std::clamp<index_t>(
-        std::min<index_t>(slots, std::max(1, thread_count())) / halves, 1, s.count);
-    const index_t items = runs * halves;
-    if constexpr (std::is_same_v<Space, Threads>) space.min_parallel = big ? 0 : items + 1;
-    // f(lines) for each group of adjacent lines of run r.
-    auto each_run = [=](index_t r, auto&& f) {
-      const index_t a = part_begin(s.count, runs, r), b = part_begin(s.count, runs, r + 1);
-      detail::for_adjacent_groups(s, a, b, scratch, [&](auto edge, index_t l, index_t nw, T* cw) {
-        f(detail::AdjacentLines<decltype(edge)::value, T>{s, l, nw, cw});
-      });
-    };
-    parallel_for(space, items, [=](index_t q) {
-      each_run(q / halves, [&](const auto& g) { g.eliminate(q % halves == 1, mr); });
-    });
-    parallel_for(space, runs, [=](index_t r) { each_run(r, [&](const auto& g) { g.meet(mr); }); });
-    parallel_for(space, items, [=](index_t q) {
-      each_run(q / halves, [&](const auto& g) { g.substitute(q % halves == 1, mr); });
-    });
+    detail::adjacent_phases(
+        space, s.count, s.length, slots, big,
+        [=](index_t a, index_t b, int phase, bool upward, index_t mr) {
+          detail::for_adjacent_groups(s, a, b, scratch, [&](auto edge, index_t l, index_t nw,
+                                                            T* cw) {
+            const detail::AdjacentLines<decltype(edge)::value, T> g{s, l, nw, cw};
+            if (phase == 0) g.eliminate(upward, mr);
+            else if (phase == 1) g.meet(mr);
+            else g.substitute(upward, mr);
+          });
+        });
     return;
   }
   const index_t groups = (s.count + W - 1) / W;  // lines are dealt in whole groups of W

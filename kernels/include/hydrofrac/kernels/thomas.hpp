@@ -7,7 +7,10 @@
 //     loop over the lines, so the arrays stream like a STREAM kernel (narrow lockstep groups
 //     instead read a few cache lines per row at a large stride, at a third of the speed).
 //     The eliminated right-hand side is kept in rhs, the eliminated upper diagonal in
-//     scratch (one value per unknown).
+//     scratch (one value per unknown). The parallel front end eliminates batches of
+//     tridiag_twist_min_unknowns or more from both ends towards the lines' middle row
+//     (tridiag_meet_row), so that two threads each stream whole rows, not half rows: other
+//     bits than thomas_lines (the same on any thread count).
 //   separate lines (e.g. the rows of a row-major grid): W lines advance in lockstep as W
 //     independent recurrences (which hide the division's latency). For double lines of unit
 //     element stride and W a multiple of 4, four lines are one vector (simd4.hpp), filled
@@ -176,34 +179,173 @@ inline void thomas_group_simd4(index_t length, std::ptrdiff_t ls, const double* 
 }
 #endif
 
-// Adjacent lines: `nw` lines (line w at element offset w), eliminated row by row; c holds
-// nw * length values (c[k*nw + w]), the eliminated rhs stays in r.
-template <class T>
-inline void thomas_rows(index_t nw, index_t length, std::ptrdiff_t es, const T* __restrict lo,
-                        const T* __restrict di, const T* __restrict up, T* __restrict r,
-                        T* __restrict c) {
+// f(w) for w = 0 .. nw-1 (the lines of a row) in one vectorised loop, from the last line
+// where Backwards: rows walked upwards are walked backwards too, so that the arrays stream
+// downwards without a break (up the rows but forwards along each row, the streams broke at
+// every row: 1.2x slower, 24 December).
+template <bool Backwards, class F>
+[[gnu::always_inline]] inline void along_row(index_t nw, F&& f) {
+  if constexpr (Backwards) {
 #pragma omp simd
-  for (index_t w = 0; w < nw; ++w) thomas_eliminate(T(0), di[w], up[w], r[w], T(0), T(0), c[w], r[w]);
-  for (index_t k = 1; k < length; ++k) {
-    const std::ptrdiff_t ok = k * es;
+    for (index_t w = nw - 1; w >= 0; --w) f(w);
+  } else {
+#pragma omp simd
+    for (index_t w = 0; w < nw; ++w) f(w);
+  }
+}
+
+// The rows of lines of `length` rows met at row mr, in the order of their elimination
+// (g.eliminate_row<Up, First>(k); upward: the rows below mr, from the last row up) and of
+// their back substitution (g.substitute_row<Up>(k), outwards from mr).
+template <class Lines>
+inline void eliminate_towards(const Lines& g, bool upward, index_t mr, index_t length) {
+  if (upward) {
+    if (mr >= length - 1) return;
+    g.template eliminate_row<true, true>(length - 1);
+    for (index_t k = length - 2; k > mr; --k) g.template eliminate_row<true, false>(k);
+  } else if (mr > 0) {
+    g.template eliminate_row<false, true>(0);
+    for (index_t k = 1; k < mr; ++k) g.template eliminate_row<false, false>(k);
+  }
+}
+template <class Lines>
+inline void substitute_from(const Lines& g, bool upward, index_t mr, index_t length) {
+  if (upward) {
+    for (index_t k = mr + 1; k < length; ++k) g.template substitute_row<true>(k);
+  } else {
+    for (index_t k = mr - 1; k >= 0; --k) g.template substitute_row<false>(k);
+  }
+}
+
+// Adjacent lines: `nw` lines (line w at element offset w), eliminated row by row towards
+// the meet row mr (tridiag_meet_row): rows 0 .. mr-1 from row 0 down (up = false), rows
+// length-1 .. mr+1 from the last row up (the roles of lower and upper swapped), then row mr
+// from both eliminated neighbours, then the back substitution outwards from it. mr =
+// length - 1 is the plain Thomas order. c holds nw * length values (c[k*nw + w], the
+// eliminated coefficient towards row mr), the eliminated rhs stays in r. Rows walked upwards
+// run along the row backwards (along_row).
+template <class T>
+struct TridiagRows {
+  index_t nw, length;
+  std::ptrdiff_t es;
+  const T* lo;
+  const T* di;
+  const T* up;
+  T* r;
+  T* c;
+
+  // Row k from the row eliminated before it (k - 1 going down, k + 1 going up); First: the
+  // first row eliminated (its neighbour entry is ignored, as lower[0] and upper[length-1]).
+  template <bool Up, bool First>
+  void eliminate_row(index_t k) const {
+    const std::ptrdiff_t ok = k * es, prev = Up ? es : -es;
     T* __restrict ck = c + static_cast<std::ptrdiff_t>(k) * nw;
-    const T* __restrict cp = ck - nw;
+    const T* __restrict cp = ck + (Up ? nw : -nw);
+    const T* __restrict to_prev = (Up ? up : lo) + ok;
+    const T* __restrict dk = di + ok;
+    const T* __restrict to_next = (Up ? lo : up) + ok;
+    T* __restrict rk = r + ok;
+    const T* __restrict rp = rk + prev;
+    auto step = [&](index_t w) __attribute__((always_inline)) {
+      if constexpr (First)
+        thomas_eliminate(T(0), dk[w], to_next[w], rk[w], T(0), T(0), ck[w], rk[w]);
+      else
+        thomas_eliminate(to_prev[w], dk[w], to_next[w], rk[w], cp[w], rp[w], ck[w], rk[w]);
+    };
+    along_row<Up>(nw, step);
+  }
+  void eliminate(bool upward, index_t mr) const { eliminate_towards(*this, upward, mr, length); }
+  void meet(index_t mr) const {
+    if (mr == 0) {
+      eliminate_row<false, true>(0);  // a line of one row
+      return;
+    }
+    if (mr == length - 1) {  // the last row: the plain order's last elimination step
+      eliminate_row<false, false>(mr);
+      return;
+    }
+    const std::ptrdiff_t ok = mr * es;
+    const T* __restrict cm = c + static_cast<std::ptrdiff_t>(mr) * nw;
+    const T* __restrict ca = cm - nw;
+    const T* __restrict cb = cm + nw;
     const T* __restrict lk = lo + ok;
     const T* __restrict dk = di + ok;
     const T* __restrict uk = up + ok;
-    T* __restrict rk = r + ok;
-    const T* __restrict rp = r + ok - es;
+    T* __restrict x = r + ok;
+    const T* __restrict da = x - es;
+    const T* __restrict db = x + es;
 #pragma omp simd
-    for (index_t w = 0; w < nw; ++w)
-      thomas_eliminate(lk[w], dk[w], uk[w], rk[w], cp[w], rp[w], ck[w], rk[w]);
+    for (index_t w = 0; w < nw; ++w) {
+      const T inv = T(1) / (dk[w] - lk[w] * ca[w] - uk[w] * cb[w]);
+      x[w] = (x[w] - lk[w] * da[w] - uk[w] * db[w]) * inv;
+    }
   }
-  for (index_t k = length - 2; k >= 0; --k) {
+  // Back substitution outwards from row mr: x[k] = d[k] - c[k] x[k -/+ 1].
+  void substitute(bool upward, index_t mr) const { substitute_from(*this, upward, mr, length); }
+  template <bool Up>
+  void substitute_row(index_t k) const {
     const T* __restrict ck = c + static_cast<std::ptrdiff_t>(k) * nw;
-    T* __restrict rk = r + k * es;
-    const T* __restrict rn = rk + es;
-#pragma omp simd
-    for (index_t w = 0; w < nw; ++w) rk[w] = rk[w] - ck[w] * rn[w];
+    T* __restrict x = r + k * es;
+    const T* __restrict xn = x + (Up ? -es : es);
+    along_row<!Up>(nw, [&](index_t w) __attribute__((always_inline)) {
+      x[w] = x[w] - ck[w] * xn[w];
+    });
   }
+};
+
+// The plain order on adjacent lines (TridiagRows met at the last row).
+template <class T>
+inline void thomas_rows(index_t nw, index_t length, std::ptrdiff_t es, const T* lo,
+                        const T* di, const T* up, T* r, T* c) {
+  const TridiagRows<T> g{nw, length, es, lo, di, up, r, c};
+  g.eliminate(false, length - 1);
+  g.meet(length - 1);
+  g.substitute(false, length - 1);
+}
+
+// The three phases of a batch of `count` adjacent lines of `length` rows met at
+// tridiag_meet_row, over `slots` work items at most one run of lines per thread, each run two
+// work items where the lines meet at their middle row (the rows above and below it: two
+// threads each stream whole rows): run(a, b, phase, upward) for runs of lines a .. b-1,
+// phase 0 the elimination (of the rows below the meet row where upward), 1 the meet row, 2
+// the back substitution. Three launches; Threads runs them in parallel where `parallel`.
+template <class Space, class Run>
+void adjacent_phases(Space space, index_t count, index_t length, index_t slots, bool parallel,
+                     Run run);
+
+}  // namespace detail
+
+// The row where the elimination of a batch of `count` adjacent lines of `length` rows meets:
+// from tridiag_twist_min_unknowns unknowns on their middle row, length / 2 (the lines are
+// eliminated from both ends, a twisted factorisation), so that two threads can each stream
+// whole rows, the rows above and below it; smaller batches length - 1, the plain Thomas order
+// (from row 0 down to the last row). It depends on the sizes only: the same bits on any
+// thread count.
+inline constexpr long long tridiag_twist_min_unknowns = 4096;
+constexpr index_t tridiag_meet_row(index_t count, index_t length) {
+  return length >= 3 && static_cast<long long>(count) * length >= tridiag_twist_min_unknowns
+             ? length / 2
+             : std::max<index_t>(length - 1, 0);
+}
+
+namespace detail {
+
+template <class Space, class Run>
+void adjacent_phases(Space space, index_t count, index_t length, index_t slots, bool parallel,
+                     Run run) {
+  const index_t mr = tridiag_meet_row(count, length);
+  const index_t halves = mr < length - 1 ? 2 : 1;
+  const index_t runs =
+      std::clamp<index_t>(std::min<index_t>(slots, std::max(1, thread_count())) / halves, 1,
+                          count);
+  const index_t items = runs * halves;
+  if constexpr (std::is_same_v<Space, Threads>) space.min_parallel = parallel ? 0 : items + 1;
+  auto lines = [=](index_t r, int phase, bool upward) {
+    run(part_begin(count, runs, r), part_begin(count, runs, r + 1), phase, upward, mr);
+  };
+  parallel_for(space, items, [=](index_t q) { lines(q / halves, 0, q % halves == 1); });
+  parallel_for(space, runs, [=](index_t r) { lines(r, 1, false); });
+  parallel_for(space, items, [=](index_t q) { lines(q / halves, 2, q % halves == 1); });
 }
 
 }  // namespace detail
@@ -294,30 +436,40 @@ constexpr std::ptrdiff_t thomas_scratch_size(const TridiagLinesView<T>& s, index
 }
 
 // Solves every line of `s` in parallel: the lines are dealt in contiguous runs (whole groups
-// of W; adjacent lines: at most one run per thread, since wider rows stream better) to
-// `slots` work items, each with its own part of the scratch, which holds
-// thomas_scratch_size<W>(s, slots) values. No pivoting: the systems must be diagonally
-// dominant (or M-matrices). No allocation; no checks (a zero pivot gives inf/nan). The
-// result is bit-identical for any space, thread count and slot count.
+// of W; adjacent lines: at most one run per thread, since wider rows stream better, and met
+// at tridiag_meet_row, detail::adjacent_phases) to `slots` work items, each with its own
+// part of the scratch, which holds thomas_scratch_size<W>(s, slots) values. No pivoting: the
+// systems must be diagonally dominant (or M-matrices). No allocation; no checks (a zero pivot
+// gives inf/nan). The result is bit-identical for any space, thread count and slot count.
 template <int W, class Space, class T>
 void solve_tridiag_lines(Space space, TridiagLinesView<T> s, T* scratch, index_t slots) {
   if (s.count <= 0 || s.length <= 0) return;
-  const bool adjacent = s.line_stride == 1;
-  const index_t groups = (s.count + W - 1) / W;
-  if (adjacent) slots = std::min<index_t>(slots, std::max(1, thread_count()));
-  slots = std::max<index_t>(1, std::min(slots, groups));
+  [[maybe_unused]] bool parallel = true;  // Threads: parallel from space.min_parallel unknowns
   if constexpr (std::is_same_v<Space, Threads>)
-    space.min_parallel =
-        static_cast<long long>(s.count) * s.length >= space.min_parallel ? 0 : slots + 1;
+    parallel = static_cast<long long>(s.count) * s.length >= space.min_parallel;
+  if (s.line_stride == 1) {
+    detail::adjacent_phases(space, s.count, s.length, slots, parallel,
+                            [=](index_t a, index_t b, int phase, bool upward, index_t mr) {
+                              const detail::TridiagRows<T> g{
+                                  b - a, s.length, s.elem_stride, s.lower + a, s.diag + a,
+                                  s.upper + a, s.rhs + a, scratch + a * s.length};
+                              if (phase == 0) g.eliminate(upward, mr);
+                              else if (phase == 1) g.meet(mr);
+                              else g.substitute(upward, mr);
+                            });
+    return;
+  }
+  const index_t groups = (s.count + W - 1) / W;
+  slots = std::max<index_t>(1, std::min(slots, groups));
+  if constexpr (std::is_same_v<Space, Threads>) space.min_parallel = parallel ? 0 : slots + 1;
   parallel_for(space, slots, [=](index_t q) {
     const index_t g0 = part_begin(groups, slots, q), g1 = part_begin(groups, slots, q + 1);
     const index_t l0 = g0 * W, l1 = std::min(s.count, g1 * W);
     if (l1 <= l0) return;
     const std::ptrdiff_t off = static_cast<std::ptrdiff_t>(l0) * s.line_stride;
-    T* work = adjacent ? scratch + static_cast<std::ptrdiff_t>(l0) * s.length
-                       : scratch + static_cast<std::ptrdiff_t>(q) * 2 * W * s.length;
     thomas_lines<W>(l1 - l0, s.length, s.line_stride, s.elem_stride, s.lower + off,
-                    s.diag + off, s.upper + off, s.rhs + off, work);
+                    s.diag + off, s.upper + off, s.rhs + off,
+                    scratch + static_cast<std::ptrdiff_t>(q) * 2 * W * s.length);
   });
 }
 
