@@ -685,17 +685,14 @@ void adi_half_step(Space space, AdiSweepT<T> s, T* scratch, index_t slots) {
   if constexpr (std::is_same_v<Space, Threads>)
     big = static_cast<long long>(s.count) * s.length >= space.min_parallel;
   if (s.line_stride == 1) {
-    detail::adjacent_phases(
-        space, s.count, s.length, slots, big,
-        [=](index_t a, index_t b, int phase, bool upward, index_t mr) {
-          detail::for_adjacent_groups(s, a, b, scratch, [&](auto edge, index_t l, index_t nw,
-                                                            T* cw) {
-            const detail::AdjacentLines<decltype(edge)::value, T> g{s, l, nw, cw};
-            if (phase == 0) g.eliminate(upward, mr);
-            else if (phase == 1) g.meet(mr);
-            else g.substitute(upward, mr);
-          });
-        });
+    detail::adjacent_phases(space, s.count, s.length, slots, big,
+                            [=](index_t a, index_t b, auto&& f) {
+                              detail::for_adjacent_groups(
+                                  s, a, b, scratch, [&](auto edge, index_t l, index_t nw, T* cw) {
+                                    f(detail::AdjacentLines<decltype(edge)::value, T>{s, l, nw,
+                                                                                      cw});
+                                  });
+                            });
     return;
   }
   const index_t groups = (s.count + W - 1) / W;  // lines are dealt in whole groups of W

@@ -26,6 +26,19 @@
 
 namespace hf {
 
+// The row where the elimination of a batch of `count` adjacent lines of `length` rows meets:
+// from tridiag_twist_min_unknowns unknowns on their middle row, length / 2 (the lines are
+// eliminated from both ends, a twisted factorisation), so that two threads can each stream
+// whole rows, the rows above and below it; smaller batches length - 1, the plain Thomas order
+// (from row 0 down to the last row). It depends on the sizes only: the same bits on any
+// thread count.
+inline constexpr long long tridiag_twist_min_unknowns = 4096;
+constexpr index_t tridiag_meet_row(index_t count, index_t length) {
+  return length >= 3 && static_cast<long long>(count) * length >= tridiag_twist_min_unknowns
+             ? length / 2
+             : std::max<index_t>(length - 1, 0);
+}
+
 namespace detail {
 
 // One row of the forward elimination (both orders): the eliminated upper diagonal c and
@@ -306,33 +319,13 @@ inline void thomas_rows(index_t nw, index_t length, std::ptrdiff_t es, const T* 
 // The three phases of a batch of `count` adjacent lines of `length` rows met at
 // tridiag_meet_row, over `slots` work items at most one run of lines per thread, each run two
 // work items where the lines meet at their middle row (the rows above and below it: two
-// threads each stream whole rows): run(a, b, phase, upward) for runs of lines a .. b-1,
-// phase 0 the elimination (of the rows below the meet row where upward), 1 the meet row, 2
-// the back substitution. Three launches; Threads runs them in parallel where `parallel`.
-template <class Space, class Run>
+// threads each stream whole rows). lines(a, b, f) calls f(g) for the line groups g
+// (TridiagRows, AdjacentLines) of the lines a .. b-1; each phase calls g.eliminate(upward,
+// mr), g.meet(mr) or g.substitute(upward, mr) on them. Three launches; Threads runs them in
+// parallel where `parallel`.
+template <class Space, class Lines>
 void adjacent_phases(Space space, index_t count, index_t length, index_t slots, bool parallel,
-                     Run run);
-
-}  // namespace detail
-
-// The row where the elimination of a batch of `count` adjacent lines of `length` rows meets:
-// from tridiag_twist_min_unknowns unknowns on their middle row, length / 2 (the lines are
-// eliminated from both ends, a twisted factorisation), so that two threads can each stream
-// whole rows, the rows above and below it; smaller batches length - 1, the plain Thomas order
-// (from row 0 down to the last row). It depends on the sizes only: the same bits on any
-// thread count.
-inline constexpr long long tridiag_twist_min_unknowns = 4096;
-constexpr index_t tridiag_meet_row(index_t count, index_t length) {
-  return length >= 3 && static_cast<long long>(count) * length >= tridiag_twist_min_unknowns
-             ? length / 2
-             : std::max<index_t>(length - 1, 0);
-}
-
-namespace detail {
-
-template <class Space, class Run>
-void adjacent_phases(Space space, index_t count, index_t length, index_t slots, bool parallel,
-                     Run run) {
+                     Lines lines) {
   const index_t mr = tridiag_meet_row(count, length);
   const index_t halves = mr < length - 1 ? 2 : 1;
   const index_t runs =
@@ -340,12 +333,16 @@ void adjacent_phases(Space space, index_t count, index_t length, index_t slots, 
                           count);
   const index_t items = runs * halves;
   if constexpr (std::is_same_v<Space, Threads>) space.min_parallel = parallel ? 0 : items + 1;
-  auto lines = [=](index_t r, int phase, bool upward) {
-    run(part_begin(count, runs, r), part_begin(count, runs, r + 1), phase, upward, mr);
+  auto each = [=](index_t r, auto&& f) {
+    lines(part_begin(count, runs, r), part_begin(count, runs, r + 1), f);
   };
-  parallel_for(space, items, [=](index_t q) { lines(q / halves, 0, q % halves == 1); });
-  parallel_for(space, runs, [=](index_t r) { lines(r, 1, false); });
-  parallel_for(space, items, [=](index_t q) { lines(q / halves, 2, q % halves == 1); });
+  parallel_for(space, items, [=](index_t q) {
+    each(q / halves, [&](const auto& g) { g.eliminate(q % halves == 1, mr); });
+  });
+  parallel_for(space, runs, [=](index_t r) { each(r, [&](const auto& g) { g.meet(mr); }); });
+  parallel_for(space, items, [=](index_t q) {
+    each(q / halves, [&](const auto& g) { g.substitute(q % halves == 1, mr); });
+  });
 }
 
 }  // namespace detail
@@ -449,13 +446,10 @@ void solve_tridiag_lines(Space space, TridiagLinesView<T> s, T* scratch, index_t
     parallel = static_cast<long long>(s.count) * s.length >= space.min_parallel;
   if (s.line_stride == 1) {
     detail::adjacent_phases(space, s.count, s.length, slots, parallel,
-                            [=](index_t a, index_t b, int phase, bool upward, index_t mr) {
-                              const detail::TridiagRows<T> g{
-                                  b - a, s.length, s.elem_stride, s.lower + a, s.diag + a,
-                                  s.upper + a, s.rhs + a, scratch + a * s.length};
-                              if (phase == 0) g.eliminate(upward, mr);
-                              else if (phase == 1) g.meet(mr);
-                              else g.substitute(upward, mr);
+                            [=](index_t a, index_t b, auto&& f) {
+                              f(detail::TridiagRows<T>{b - a, s.length, s.elem_stride,
+                                                       s.lower + a, s.diag + a, s.upper + a,
+                                                       s.rhs + a, scratch + a * s.length});
                             });
     return;
   }
