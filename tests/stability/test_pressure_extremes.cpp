@@ -72,46 +72,59 @@ double pr_norm(PressureSolver& solver, PressureGrid& g, double h) {
   for (index_t j = 1; j + 1 < ny; ++j)
     for (index_t i = 1; i + 1 < nx; ++i) {  // free nodes (all sides held at 0)
       const index_t n = g.node(i, j);
-      const double ly = c.rc[n] * (c.t_y[n] * (g.P[n + nx] - g.P[n]) - c.t_y[n - nx] * (g.P[n] - g.P[n - nx]));
+      const double ly = c.rc[n] * (c.t_y[n] * (g.P[n + nx] - g.P[n]) -
+                                   c.t_y[n - nx] * (g.P[n] - g.P[n - nx]));
       const double v = g.P[n] - h * ly;
       e += g.porosity[n] * v * v;
     }
   return std::sqrt(e);
 }
 
+// The bound holds for a state the boundary conditions allow: the sides, held at 0, start at
+// 0. (Until 24 December the sides started random, as the interior: the solver sets them to 0
+// at the start of the first step, so e0 was taken of another state, and the bound failed
+// by 0.1-1.8 % at alpha = 1e6 on every grid tried but the one this test then ran, 33 x 29.)
+// 33 x 29 (the y sweep in the plain Thomas order) and 67 x 63 and 130 x 33 (lines eliminated
+// from both ends, above tridiag_twist_min_unknowns).
 TEST(PressureExtremes, PeacemanRachfordBoundedAndDecayingAtEveryAlpha) {
-  for (AdiScheme scheme : {AdiScheme::peaceman_rachford, AdiScheme::rannacher})
-    for (double decades : {0.0, 3.0, 8.0})
-      for (double alpha : {1e-3, 1e-1, 0.5, 1.0, 10.0, 1e3, 1e6}) {
-        SCOPED_TRACE(::testing::Message() << "scheme " << static_cast<int>(scheme) << " alpha "
-                                          << alpha << " K decades " << decades);
-        PressureGrid g = medium(33, 29, decades, 12);
-        const BoundaryConditions bc{SideBC::dirichlet(0), SideBC::dirichlet(0),
-                                    SideBC::dirichlet(0), SideBC::dirichlet(0)};
-        PressureSolverOptions opt;
-        opt.scheme = scheme;
-        PressureSolver solver(fluid(), bc, {}, opt);
-        const double dt = alpha * dx * dx, h = 0.5 * dt;
-        const int first_pr = scheme == AdiScheme::rannacher ? opt.rannacher_steps : 0;
-        double e0 = 0, prev = 0, peak = 0;
-        for (int s = 0; s < 60; ++s) {
-          if (s == first_pr) e0 = prev = pr_norm(solver, g, h);
-          solver.step(g.view(), dt, s * dt);
-          for (double p : g.P) {
-            ASSERT_TRUE(std::isfinite(p)) << "step " << s;
-            peak = std::max(peak, std::abs(p));
+  const index_t sizes[][2] = {{33, 29}, {67, 63}, {130, 33}};
+  for (const auto& [nx, ny] : sizes)
+    for (AdiScheme scheme : {AdiScheme::peaceman_rachford, AdiScheme::rannacher})
+      for (double decades : {0.0, 3.0, 8.0})
+        for (double alpha : {1e-3, 1e-1, 0.5, 1.0, 10.0, 1e3, 1e6}) {
+          SCOPED_TRACE(::testing::Message() << nx << " x " << ny << " scheme "
+                                            << static_cast<int>(scheme) << " alpha " << alpha
+                                            << " K decades " << decades);
+          PressureGrid g = medium(nx, ny, decades, 12);
+          for (index_t j = 0; j < ny; ++j)
+            for (index_t i = 0; i < nx; ++i)
+              if (i == 0 || j == 0 || i == nx - 1 || j == ny - 1) g.P[g.node(i, j)] = 0;
+          const BoundaryConditions bc{SideBC::dirichlet(0), SideBC::dirichlet(0),
+                                      SideBC::dirichlet(0), SideBC::dirichlet(0)};
+          PressureSolverOptions opt;
+          opt.scheme = scheme;
+          PressureSolver solver(fluid(), bc, {}, opt);
+          const double dt = alpha * dx * dx, h = 0.5 * dt;
+          const int first_pr = scheme == AdiScheme::rannacher ? opt.rannacher_steps : 0;
+          double e0 = 0, prev = 0, peak = 0;
+          for (int s = 0; s < 60; ++s) {
+            if (s == first_pr) e0 = prev = pr_norm(solver, g, h);
+            solver.step(g.view(), dt, s * dt);
+            for (double p : g.P) {
+              ASSERT_TRUE(std::isfinite(p)) << "step " << s;
+              peak = std::max(peak, std::abs(p));
+            }
+            if (s < first_pr) continue;
+            const double e = pr_norm(solver, g, h);
+            ASSERT_LE(e, prev * (1 + 1e-9)) << "||(I - h Ly) P||_M grew at step " << s;
+            ASSERT_LE(pr_norm(solver, g, 0.0), e0 * (1 + 1e-9)) << "||P||_M above its bound";
+            prev = e;
           }
-          if (s < first_pr) continue;
-          const double e = pr_norm(solver, g, h);
-          ASSERT_LE(e, prev * (1 + 1e-9)) << "||(I - h Ly) P||_M grew at step " << s;
-          ASSERT_LE(pr_norm(solver, g, 0.0), e0 * (1 + 1e-9)) << "||P||_M above its bound";
-          prev = e;
+          std::printf("  %d x %d scheme %d alpha %.0e decades %.0f: peak |P| %.3g, norm ratio"
+                      " %.3g\n", nx, ny, static_cast<int>(scheme), alpha, decades, peak, prev / e0);
+          EXPECT_LT(prev, e0) << "no decay";
+          if (scheme == AdiScheme::rannacher) { EXPECT_LE(peak, 1.0 + 1e-9); }
         }
-        std::printf("  scheme %d alpha %.0e decades %.0f: peak |P| %.3g, norm ratio %.3g\n",
-                    static_cast<int>(scheme), alpha, decades, peak, prev / e0);
-        EXPECT_LT(prev, e0) << "no decay";
-        if (scheme == AdiScheme::rannacher) { EXPECT_LE(peak, 1.0 + 1e-9); }
-      }
 }
 
 TEST(PressureExtremes, TinyAndHugeBetaAndDt) {
