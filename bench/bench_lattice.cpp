@@ -19,11 +19,15 @@
 //     offsets)                                                                   -> 108 B;
 //     with a direction d (F . d, as cg runs it) + dx, dy 16 B                    -> 124 B.
 //   the same at T = float (BM_stencil_forces_float): 56 B.
-//   sor sweep (all colours), per particle: lattice_forces' 159 B + flags 1 + x, y written 16
-//                                                                                 -> 176 B;
-//     the same on any bond list (BM_sor_sweep_csr, the lattice's stencil forgotten);
-//     sor colour sweep: the same 176 B per member of the colour (its neighbours' positions
-//     are the other colours' and assumed to hit cache).
+//   sor sweep (all colours) on the perfect lattice, per particle: x, y, fext_x, fext_y,
+//     radius read (40 B), flags 1 B, 3 bonds x (rest 8 + k 8 + broken 1) = 51 B, x, y
+//     written 16 B (no indices, as the stencil force; no force written)         -> 108 B;
+//     on any bond list (BM_sor_sweep_csr, the lattice's stencil forgotten): lattice_forces'
+//     159 B + flags 1 + x, y written 16 - fx, fy written 16 (none)             -> 160 B;
+//     sor colour sweep: the lattice's 108 B per member of the colour (its neighbours'
+//     positions are the other colours' and assumed to hit cache).
+//     (Until 24 December all three were counted at 176 B, the CSR form's with the force
+//     written: the lattice's fractions 1.63 times, the CSR one's 1.1 times too high.)
 //   cg iteration, per particle: 2 line moves (2 x 48 B: x, y, dx, dy read, x, y written) +
 //     2 two-pass force evaluations with max |F| and F . d (2 x (231 + dx, dy 16 + flags 1)) +
 //     preconditioner (fx, fy, old z, flags, x, y, radius 57 B + the springs' diagonal 8 B,
@@ -186,7 +190,7 @@ void sor_sweep_bench(benchmark::State& state, bool as_relax_sor, bool csr = fals
   for (auto _ : state)
     benchmark::DoNotOptimize(
         sor_sweep(Threads{}, s.p, s.b, inc, Walls{}, BodyForce{}, col, 1.1, 0.1));
-  hfbench::report_bandwidth(state, s.p.n, 176.0, probe_size(s.p.n), s.threads);
+  hfbench::report_bandwidth(state, s.p.n, csr ? 160.0 : 108.0, probe_size(s.p.n), s.threads);
 }
 void BM_sor_sweep(benchmark::State& state) { sor_sweep_bench(state, true); }
 void BM_sor_sweep_plain(benchmark::State& state) { sor_sweep_bench(state, false); }
@@ -202,7 +206,7 @@ void BM_sor_colour_sweep(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(sor_colour_sweep(Threads{}, s.p, s.b, s.inc, Walls{}, BodyForce{},
                                               s.c.members.data(), count, 1.1, 0.1));
-  hfbench::report_bandwidth(state, count, 176.0, probe_size(s.p.n), s.threads);
+  hfbench::report_bandwidth(state, count, 108.0, probe_size(s.p.n), s.threads);
 }
 BENCHMARK(BM_sor_colour_sweep)->Apply(lattice_sizes);
 

@@ -20,7 +20,9 @@ dependent chain does not see; on a shared VM either can change within minutes an
 speed of every kernel held by its arithmetic); 2-core, on two threads, the slower of two clock
 probes run at once (a shared VM's second core can fall short for minutes while the first
 keeps its clock: two-thread figures then run as slowly as on one thread, and the script names
-the benchmarks after which it read under 85 % of the median clock). The targets are defined
+the benchmarks after which it read under 85 % of the median clock; it also names those at
+whose footprint the two-thread probe gained under 1.5x over one thread in the same process,
+stretches where the memory held both threads back). The targets are defined
 on a quiet machine: the run counts as quiet if every clock reading lies within 15 % of the
 lowest and every adds per cycle reading within 15 % of the highest. Ratios, not absolute
 times, are what carry between runs on a shared, noisy machine. Exit status 1 if a target
@@ -120,6 +122,38 @@ def short_second_core(results, median_clock):
         print(f"      {n} ({two[n]:.2f} GHz)")
 
 
+LARGE = re.compile(r"/(n|nx):(3162|4096)/")  # the large sizes: footprints far above the L3
+
+
+def probe_gain(results, name):
+    """At a large size on two threads, the roofline probe's gain over one thread at the
+    benchmark's footprint in the same process (roofline_GBs of the two runs: each measured
+    once per process, footprint and thread count, when first asked for), or None."""
+    one = results.get(name.replace("threads:2", "threads:1"))
+    two = results.get(name)
+    if "threads:2" not in name or not LARGE.search(name) or not one or not two:
+        return None
+    a, b = one["counters"].get("roofline_GBs", 0), two["counters"].get("roofline_GBs", 0)
+    return b / a if a > 0 and b > 0 else None
+
+
+def slow_memory(results, floor=1.5):
+    """Name the two-thread benchmarks at which the probe itself gained under `floor` over one
+    thread: in such stretches of a shared VM the memory, not the second core's clock (which
+    short_second_core checks), held both threads back, and every two-thread figure there,
+    with the two-thread targets judged on it, says more about the VM than about the code."""
+    gains = {n: g for n in results if (g := probe_gain(results, n)) is not None}
+    if not gains:
+        return
+    slow = sorted(n for n, g in gains.items() if g < floor)
+    print(f"  memory on two threads: at the large sizes the probe gained {min(gains.values()):.2f}-"
+          f"{max(gains.values()):.2f}x over one thread at the footprints of {len(gains)} "
+          "benchmarks; " + (f"under {floor}x at {len(slow)}:" if slow else
+                            f"never under {floor}x"))
+    for n in slow:
+        print(f"      {n} ({gains[n]:.2f}x)")
+
+
 def table(results, baseline):
     print(f"\n{'benchmark':72s} {'time':>11s} {'baseline':>11s} {'vs base':>8s} {'bw':>6s}"
           f" {'GHz':>5s} {'add/c':>5s} {'2-core':>6s}")
@@ -212,6 +246,11 @@ def targets(results):
         c1, c2 = c1.get("core_GHz"), c2.get("core_GHz")
         if c1 and c2:
             probe += f", core {c1:.2f} / {c2:.2f} GHz"
+        # The same where the memory gave two threads their speed (slow_memory).
+        fair = [v for v in fam.values() if (g := probe_gain(results, v[1])) and g >= 1.5]
+        if fair and min(fair) != worst:
+            probe += (f"; where the probe gained >= 1.5x: lowest {min(fair)[0]:.2f}x "
+                      f"({min(fair)[1]})")
         out.append(("2 threads vs 1 on the large kernels: >= 1.7x",
                     f"lowest {worst[0]:.2f}x ({worst[1]}{probe})", worst[0] >= 1.7))
     one = results.get("BM_point_source_step/nx:100/threads:1/real_time")
@@ -281,6 +320,7 @@ def main():
               f"{clocks[len(clocks) // 2]:.2f}{adds_txt}; {len(clocks)} benchmarks (quiet: "
               f"each within 15 %)")
         short_second_core(results, clocks[len(clocks) // 2])
+        slow_memory(results)
     failed = False
     for title, measured, ok in targets(results):
         mark = "  -  " if ok is None else ("PASS " if ok else "FAIL ")
