@@ -4,6 +4,7 @@
 // principal stresses, colouring, strength disorder, parameter validation, state round trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,8 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "hydrofrac/core/bond_colouring.hpp"
@@ -171,6 +174,114 @@ TEST(LatticeForces, CachedSpringDiagonalPreconditionsWithTheSameBits) {
   }
   set_thread_count(0);
 }
+
+#if HF_SIMD4
+// The ranges the vector passes below run on: whole, starting and ending off a vector, one
+// particle.
+std::vector<std::pair<index_t, index_t>> vector_test_ranges(index_t n) {
+  return {{0, n}, {3, n - 5}, {17, 18}};
+}
+
+// The preconditioner in vectors (cg_passes_simd4.hpp; what precondition runs in double
+// with the springs' diagonal) against precondition_particle folded particle by particle:
+// the same z and the same sums, bit for bit, in four and eight lanes, with and without walls,
+// with kmin below and above the diagonal, on ranges that start and end off a vector.
+TEST(LatticeForces, VectorPreconditionerGivesTheScalarBits) {
+  Lattice L = random_lattice(7);
+  for (index_t e = 0; e < L.bonds.size(); ++e) L.bonds.broken[e] = e % 211 == 0;
+  for (index_t q = 0; q < L.particles.size(); q += 13) L.particles.flags[q] |= particle_fixed;
+  auto p = L.particles.view();
+  const auto b = L.bonds.view();
+  const auto inc = L.bonds.incidence();
+  lattice_forces(Serial{}, p, b, inc, test_walls(), BodyForce{});
+  std::vector<real> diag(p.n);
+  spring_diagonal(Serial{}, b, inc, diag.data());
+  index_t intact_runs = 0;  // runs of eight without a broken spring: the vector path
+  for (index_t q = 0; q + 8 <= p.n; q += 8)
+    intact_runs += std::all_of(&diag[q], &diag[q] + 8, [](real d) { return d >= 0; });
+  ASSERT_GT(intact_runs, p.n / 16);
+  ASSERT_LT(intact_runs, p.n / 8);  // and some walk their springs
+  std::vector<real> sx(p.n), sy(p.n);
+  for (index_t q = 0; q < p.n; ++q) sx[q] = 0.5 + 1e-3 * q, sy[q] = -0.25 + 1e-4 * q;
+  auto bits = [](real v) { return std::bit_cast<std::uint64_t>(v); };
+  for (const Walls& w : {Walls{}, test_walls()})
+    for (real kmin : {1e-12, 6.0}) {  // 6: the floor taken by about half of the particles
+      for (const auto& [lo, hi] : vector_test_ranges(p.n)) {
+        SCOPED_TRACE(testing::Message() << "walls " << w.active << " kmin " << kmin << " range "
+                                        << lo << " " << hi);
+        std::vector<real> rx = sx, ry = sy;
+        PreconditionDots<real> ref{};
+        for (index_t q = lo; q < hi; ++q) {
+          const auto d = precondition_particle(p, b, inc, w, kmin, rx.data(), ry.data(),
+                                               diag.data(), q);
+          ref = q == lo ? d : PreconditionPlus{}(ref, d);
+        }
+        auto check = [&](auto lanes) {
+          std::vector<real> vx = sx, vy = sy;
+          const auto d = simd4::precondition_range<decltype(lanes)::value>(
+              p, b, inc, w, kmin, vx.data(), vy.data(), diag.data(), lo, hi);
+          EXPECT_EQ(vx, rx) << decltype(lanes)::value << " lanes";
+          EXPECT_EQ(vy, ry) << decltype(lanes)::value << " lanes";
+          EXPECT_EQ(bits(d.new_z), bits(ref.new_z)) << decltype(lanes)::value << " lanes";
+          EXPECT_EQ(bits(d.old_z), bits(ref.old_z)) << decltype(lanes)::value << " lanes";
+        };
+        check(std::integral_constant<int, 4>{});
+#if HF_SIMD8
+        check(std::integral_constant<int, 8>{});
+#endif
+      }
+    }
+}
+
+// max |F| with F . d after the stencil force (free_max_dot_range) and the direction update
+// (update_direction_range) in vectors against free_max_dot and update_direction_at folded
+// particle by particle: the same d and sums, bit for bit, in four and eight lanes. A NaN
+// force where a fold starts is where an order of the maxima other than the scalar fold's
+// would show (the fold keeps a NaN it starts with and drops one met later).
+TEST(LatticeForces, VectorMaxDotAndDirectionUpdateGiveTheScalarBits) {
+  Lattice L = random_lattice(8);
+  for (index_t q = 0; q < L.particles.size(); q += 13) L.particles.flags[q] |= particle_fixed;
+  auto p = L.particles.view();
+  lattice_forces(Serial{}, p, L.bonds.view(), L.bonds.incidence(), test_walls(), BodyForce{});
+  p.fx[3] = std::nan("");  // a free particle's force, first of the range {3, n - 5}
+  std::vector<real> zx(p.n), zy(p.n), dx(p.n), dy(p.n);
+  for (index_t q = 0; q < p.n; ++q) {
+    zx[q] = std::sin(0.3 * q), zy[q] = std::cos(0.7 * q);
+    dx[q] = 0.1 * std::cos(1.1 * q), dy[q] = -0.2 * std::sin(0.9 * q);
+  }
+  auto bits = [](real v) { return std::bit_cast<std::uint64_t>(v); };
+  for (const auto& [lo, hi] : vector_test_ranges(p.n)) {
+    SCOPED_TRACE(testing::Message() << "range " << lo << " " << hi);
+    MaxDot<real> ref_fd{}, ref_ud{};
+    std::vector<real> rx = dx, ry = dy;
+    for (index_t q = lo; q < hi; ++q) {
+      const auto a = free_max_dot(p, dx.data(), dy.data(), q);
+      const auto c = update_direction_at(p, zx.data(), zy.data(), 0.37, rx.data(), ry.data(), q);
+      ref_fd = q == lo ? a : MaxDotJoin{}(ref_fd, a);
+      ref_ud = q == lo ? c : MaxDotJoin{}(ref_ud, c);
+    }
+    auto check = [&](auto lanes) {
+      constexpr int W = decltype(lanes)::value;
+      const auto fd = simd4::free_max_dot_range<W>(p, dx.data(), dy.data(), lo, hi);
+      EXPECT_EQ(bits(fd.max), bits(ref_fd.max)) << W << " lanes";
+      EXPECT_EQ(bits(fd.dot), bits(ref_fd.dot)) << W << " lanes";
+      std::vector<real> vx = dx, vy = dy;
+      const auto ud = simd4::update_direction_range<W>(p, zx.data(), zy.data(), 0.37, vx.data(),
+                                                       vy.data(), lo, hi);
+      EXPECT_EQ(bits(ud.max), bits(ref_ud.max)) << W << " lanes";
+      EXPECT_EQ(bits(ud.dot), bits(ref_ud.dot)) << W << " lanes";
+      for (index_t q = 0; q < p.n; ++q) {
+        ASSERT_EQ(bits(vx[q]), bits(rx[q])) << W << " lanes, particle " << q;
+        ASSERT_EQ(bits(vy[q]), bits(ry[q])) << W << " lanes, particle " << q;
+      }
+    };
+    check(std::integral_constant<int, 4>{});
+#if HF_SIMD8
+    check(std::integral_constant<int, 8>{});
+#endif
+  }
+}
+#endif
 
 TEST(LatticeForces, BrokenPairsRepelOnlyInCompression) {
   EXPECT_NEAR(bond_tension(0.9, 1.0, 2.0, true), -0.2, 1e-15);  // pushed together: repels

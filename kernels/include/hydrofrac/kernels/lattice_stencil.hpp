@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
+#include "hydrofrac/kernels/cg_passes_simd4.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
 #include "hydrofrac/kernels/stencil_row_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -254,6 +255,15 @@ MaxDot<T> stencil_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b, In
     return MaxDot<T>{max, T(0)};
   }
   stencil_forces<lanes>(s, p, b, inc, w, g);
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>)
+    return parallel_reduce_blocks(
+        s, p.n,
+        [=](index_t lo, index_t hi) {
+          return simd4::free_max_dot_range<simd4::widest_lanes>(p, dx, dy, lo, hi);
+        },
+        MaxDot<T>{}, MaxDotJoin{});
+#endif
   return parallel_reduce(
       s, p.n, [=](index_t q) { return free_max_dot(p, dx, dy, q); }, MaxDot<T>{}, MaxDotJoin{});
 }

@@ -10,6 +10,8 @@
 
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/csr_force_simd4.hpp"
+#include "hydrofrac/kernels/cg_passes_simd4.hpp"
+#include "hydrofrac/kernels/cg_step.hpp"
 #include "hydrofrac/kernels/sor_step.hpp"
 #include "hydrofrac/kernels/sor_stencil_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -56,12 +58,6 @@ T sor_colour_sweep(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView in
   return sweep(inc);
 }
 
-// The two sums Polak-Ribiere needs from one preconditioner pass: F . z_new and F . z_old.
-template <class T>
-struct PreconditionDots {
-  T new_z = 0, old_z = 0;
-};
-
 // The spring part of the Jacobi diagonal, for precondition: diag[q] = the sum of k over q's
 // bonds (in its CSR order) when none of them is broken, else -1 (a broken bond counts only
 // while it is in contact, so precondition walks that particle's bonds every time). Valid
@@ -89,40 +85,22 @@ template <class Space, class T>
 PreconditionDots<T> precondition(Space s, ParticleViewT<T> p, BondViewT<T> b,
                                  IncidenceView inc, WallsT<T> w, T kmin, T* zx, T* zy,
                                  const T* spring_diag = nullptr) {
-  struct Plus {
-    constexpr PreconditionDots<T> operator()(PreconditionDots<T> a, PreconditionDots<T> c) const {
-      return {a.new_z + c.new_z, a.old_z + c.old_z};
-    }
-  };
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>)
+    return parallel_reduce_blocks(
+        s, p.n,
+        [=](index_t lo, index_t hi) {
+          return simd4::precondition_range<simd4::widest_lanes>(p, b, inc, w, kmin, zx, zy,
+                                                                spring_diag, lo, hi);
+        },
+        PreconditionDots<T>{}, PreconditionPlus{});
+#endif
   return parallel_reduce(
       s, p.n,
       [=](index_t q) {
-        if (p.flags && (p.flags[q] & particle_fixed)) {
-          zx[q] = zy[q] = T(0);
-          return PreconditionDots<T>{};
-        }
-        const T old_z = p.fx[q] * zx[q] + p.fy[q] * zy[q];
-        const T xq = p.x[q], yq = p.y[q];
-        T ks = spring_diag ? spring_diag[q] : T(-1);
-        if (ks < T(0)) {
-          ks = 0;
-          for (index_t c = inc.first[q]; c < inc.first[q + 1]; ++c) {
-            const index_t e = inc.bond[c], o = other_end(b, e, q);
-            if (!b.broken[e]) {
-              ks += b.k[e];
-            } else {
-              const T dx = p.x[o] - xq, dy = p.y[o] - yq;
-              if (dx * dx + dy * dy < b.rest[e] * b.rest[e]) ks += b.k[e];
-            }
-          }
-        }
-        T fx = 0, fy = 0, kx = ks, ky = ks;
-        add_wall_force(w, xq, yq, p.radius[q], fx, fy, kx, ky);
-        zx[q] = p.fx[q] / (kx > kmin ? kx : kmin);
-        zy[q] = p.fy[q] / (ky > kmin ? ky : kmin);
-        return PreconditionDots<T>{p.fx[q] * zx[q] + p.fy[q] * zy[q], old_z};
+        return precondition_particle(p, b, inc, w, kmin, zx, zy, spring_diag, q);
       },
-      PreconditionDots<T>{}, Plus{});
+      PreconditionDots<T>{}, PreconditionPlus{});
 }
 
 // d <- z + beta d (zero on fixed particles, as z is). Returns max |d component| and F . d
@@ -130,15 +108,18 @@ PreconditionDots<T> precondition(Space s, ParticleViewT<T> p, BondViewT<T> b,
 template <class Space, class T>
 MaxDot<T> update_direction(Space s, ParticleViewT<T> p, const T* zx, const T* zy, T beta,
                            T* dx, T* dy) {
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>)
+    return parallel_reduce_blocks(
+        s, p.n,
+        [=](index_t lo, index_t hi) {
+          return simd4::update_direction_range<simd4::widest_lanes>(p, zx, zy, beta, dx, dy, lo,
+                                                                    hi);
+        },
+        MaxDot<T>{}, MaxDotJoin{});
+#endif
   return parallel_reduce(
-      s, p.n,
-      [=](index_t q) {
-        dx[q] = zx[q] + beta * dx[q];
-        dy[q] = zy[q] + beta * dy[q];
-        const T ax = std::fabs(dx[q]), ay = std::fabs(dy[q]);
-        const bool fixed = p.flags && (p.flags[q] & particle_fixed);
-        return MaxDot<T>{ax < ay ? ay : ax, fixed ? T(0) : p.fx[q] * dx[q] + p.fy[q] * dy[q]};
-      },
+      s, p.n, [=](index_t q) { return update_direction_at(p, zx, zy, beta, dx, dy, q); },
       MaxDot<T>{}, MaxDotJoin{});
 }
 

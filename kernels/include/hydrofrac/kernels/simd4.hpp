@@ -100,11 +100,18 @@ struct mask_type<d8> {
 #endif
 template <class D>
 using mask_of = typename mask_type<D>::type;
+// (splat_as: an initialiser of W copies, which GCC takes as one broadcast; a loop over the
+// lanes became a masked broadcast per lane, eight instructions and a mask load each, the
+// lanes in one dependency chain: the vector preconditioner with walls 1.4x faster without,
+// the log of 24 December.)
 template <class D>
 inline D splat_as(double v) {
-  D r;
-  for (int l = 0; l < lanes<D>; ++l) r[l] = v;
-  return r;
+  if constexpr (lanes<D> == 4) {
+    return D{v, v, v, v};
+  } else {
+    static_assert(lanes<D> == 8);
+    return D{v, v, v, v, v, v, v, v};
+  }
 }
 template <class D = d4>
 inline D load(const double* p) {
@@ -170,6 +177,37 @@ inline mask_of<D> nonzero_bytes(const std::uint8_t* p) {
   for (int l = 0; l < lanes<D>; ++l) m[l] = p[l] != 0 ? -1 : 0;
   return m;
 }
+// A lane mask of D's lanes from as many flag bytes at p: lane l set where p[l] has `bit`.
+template <class D>
+inline mask_of<D> flag_lanes(const std::uint8_t* p, std::uint8_t bit) {
+  std::uint8_t f[lanes<D>];
+  for (int l = 0; l < lanes<D>; ++l) f[l] = p[l] & bit;
+  return nonzero_bytes<D>(f);
+}
+// |v| per lane (the sign bit cleared, as std::fabs).
+template <class D>
+inline D fabs(D v) {
+  using M = mask_of<D>;
+  return reinterpret_cast<D>(reinterpret_cast<M>(v) & (M{} + 0x7fffffffffffffffLL));
+}
+// A deterministic reduction's fold over values that come W at a time: each lane's value
+// joined into the sum in lane order, the first value starting it, as parallel_reduce folds
+// a block one element after the other (so a kernel that computes its elements in lanes
+// keeps the bits of its scalar fold). Acc: a struct of two values; join: the reduction's.
+template <class Acc, class Join>
+struct InOrderFold {
+  Acc acc{};
+  bool first = true;
+  void add(Acc v) {
+    acc = first ? v : Join{}(acc, v);
+    first = false;
+  }
+  template <class D>
+  void add_lanes(D a, D b) {
+    for (int l = 0; l < lanes<D>; ++l) add(Acc{a[l], b[l]});
+  }
+};
+
 // {prev's last lane, cur's lanes 0 .. W - 2}: each lane's left neighbour in a run of blocks.
 inline d4 shift_in(d4 prev, d4 cur) { return __builtin_shufflevector(prev, cur, 3, 4, 5, 6); }
 #if HF_SIMD8

@@ -166,25 +166,13 @@ inline void stencil_row_blocks(ParticleViewT<double> p, BondViewT<double> b, ind
 // free_max_range (lattice_stencil.hpp) in four lanes: the largest |fx| or |fy| of the free
 // particles q0 .. q1 - 1, 0 if none.
 inline double free_max_range(ParticleViewT<double> p, index_t q0, index_t q1) {
-  const m4 abs_bits = {0x7fffffffffffffff, 0x7fffffffffffffff, 0x7fffffffffffffff,
-                       0x7fffffffffffffff};
-  auto fabs4 = [&](d4 v) { return reinterpret_cast<d4>(reinterpret_cast<m4>(v) & abs_bits); };
   d4 acc{};
   index_t q = q0;
   for (; q + 4 <= q1; q += 4) {
-    const d4 ax = fabs4(load(p.fx + q)), ay = fabs4(load(p.fy + q));
+    const d4 ax = fabs(load(p.fx + q)), ay = fabs(load(p.fy + q));
     d4 v = ax < ay ? ay : ax;
-    if (p.flags) {
-      std::uint32_t f;
-      std::memcpy(&f, p.flags + q, 4);
-      if (f != 0) {
-        const m4 fixed = {p.flags[q] & particle_fixed ? -1 : 0,
-                          p.flags[q + 1] & particle_fixed ? -1 : 0,
-                          p.flags[q + 2] & particle_fixed ? -1 : 0,
-                          p.flags[q + 3] & particle_fixed ? -1 : 0};
-        v = fixed ? d4{} : v;
-      }
-    }
+    if (p.flags && any_byte<4>(p.flags + q))
+      v = flag_lanes<d4>(p.flags + q, particle_fixed) ? d4{} : v;
     acc = acc < v ? v : acc;
   }
   double r = 0;
