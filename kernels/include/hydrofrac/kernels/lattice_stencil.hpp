@@ -17,6 +17,7 @@
 #include "hydrofrac/exec/parallel.hpp"
 #include "hydrofrac/kernels/cg_passes_simd4.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/stencil_edges_simd4.hpp"
 #include "hydrofrac/kernels/stencil_row_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
@@ -205,23 +206,37 @@ template <int lanes = simd4::widest_lanes, class T>
 inline void stencil_rows_forces(ParticleViewT<T> p, BondViewT<T> b, IncidenceView inc,
                                 const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
   const LatticeStencil st = inc.lattice;
-  auto one_by_one = [&](index_t a, index_t z) {
-    for (index_t q = a; q < z; ++q)
+  // The gather on particles q0 + k stride, k < count (a run of stencil_edges_simd4.hpp):
+  // four at a time where T is double and the target has vectors, the same bits.
+  auto one_by_one = [&](index_t q0, index_t stride, index_t count) {
+    index_t k = 0;
+#if HF_SIMD4
+    if constexpr (std::is_same_v<T, double> && lanes > 1) {
+      simd4::stencil_edge_run(p, b, st, w, g, q0, stride, count);
+      k = count;
+    }
+#endif
+    for (; k < count; ++k) {
+      const index_t q = q0 + k * stride;
       gather_particle_force_with(
           p, b, st, [=](index_t e, index_t o) { return bond_scale(p, b, e, q, o); }, w, g, q);
+    }
   };
   const bool bulk_columns = st.nx > 4;
-  for (index_t j = j0; j < j1; ++j) {
-    const index_t row = j * st.nx;
-    if (j == 0 || j == st.ny - 1 || !bulk_columns) {
-      one_by_one(row, row + st.nx);
-    } else {
-      one_by_one(row, row + 2);
-      one_by_one(row + st.nx - 2, row + st.nx);
-    }
-  }
   const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);
-  if (bulk_columns && b0 < b1) stencil_bulk_forces<lanes>(p, b, st, w, g, b0, b1);
+  for (index_t j = j0; j < j1; ++j)
+    if (j == 0 || j == st.ny - 1 || !bulk_columns) {  // whole rows: columns 2 .. nx - 2 alike
+      const index_t row = j * st.nx, mid = std::max<index_t>(st.nx - 3, 0);
+      one_by_one(row, 1, std::min<index_t>(st.nx, 2));
+      one_by_one(row + 2, 1, mid);
+      one_by_one(row + 2 + mid, 1, st.nx - 2 - mid);  // column nx - 1 (none if nx <= 2)
+    }
+  if (!bulk_columns || b0 >= b1) return;
+  // The end columns of the bulk rows, by column and row parity (the same bonds).
+  for (index_t i : {index_t(0), index_t(1), st.nx - 2, st.nx - 1})
+    for (index_t first : {b0, b0 + 1})
+      if (first < b1) one_by_one(first * st.nx + i, 2 * st.nx, (b1 - first + 1) / 2);
+  stencil_bulk_forces<lanes>(p, b, st, w, g, b0, b1);
 }
 
 // stencil_rows_forces on the whole lattice, groups of stencil_rows rows in parallel.
