@@ -92,6 +92,15 @@ inline void gather_particle_force_with(ParticleViewT<T> p, BondViewT<T> b, Bonds
   p.fy[q] = fy;
 }
 
+// The gather for particle q with each bond's scale computed on the spot (bond_scale from q's
+// end): what the stencil force takes at the lattice's edges.
+template <class T, class Bonds>
+inline void gather_particle_force_direct(ParticleViewT<T> p, BondViewT<T> b, Bonds bonds,
+                                         const WallsT<T>& w, BodyForceT<T> g, index_t q) {
+  gather_particle_force_with(
+      p, b, bonds, [=](index_t e, index_t o) { return bond_scale(p, b, e, q, o); }, w, g, q);
+}
+
 // Second pass for particle q: p.fx, p.fy <- sum over its bonds (fixed CSR order) of
 // scale[e] (x_other - x_q), + walls + body force + external force. The two ends of a bond
 // get exactly opposite forces (the difference of positions is antisymmetric).

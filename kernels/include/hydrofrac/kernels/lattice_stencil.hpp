@@ -209,18 +209,14 @@ inline void stencil_rows_forces(ParticleViewT<T> p, BondViewT<T> b, IncidenceVie
   // The gather on particles q0 + k stride, k < count (a run of stencil_edges_simd4.hpp):
   // four at a time where T is double and the target has vectors, the same bits.
   auto one_by_one = [&](index_t q0, index_t stride, index_t count) {
-    index_t k = 0;
 #if HF_SIMD4
     if constexpr (std::is_same_v<T, double> && lanes > 1) {
       simd4::stencil_edge_run(p, b, st, w, g, q0, stride, count);
-      k = count;
+      return;
     }
 #endif
-    for (; k < count; ++k) {
-      const index_t q = q0 + k * stride;
-      gather_particle_force_with(
-          p, b, st, [=](index_t e, index_t o) { return bond_scale(p, b, e, q, o); }, w, g, q);
-    }
+    for (index_t k = 0; k < count; ++k)
+      gather_particle_force_direct(p, b, st, w, g, q0 + k * stride);
   };
   const bool bulk_columns = st.nx > 4;
   const index_t b0 = std::max<index_t>(j0, 1), b1 = std::min(j1, st.ny - 1);

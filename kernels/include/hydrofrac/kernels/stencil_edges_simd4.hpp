@@ -5,7 +5,7 @@
 // by a fixed step per particle, so the first two particles' bonds (for_each_bond: the
 // lattice's offsets, in the CSR order) name every other's. Each of four lanes takes the k-th
 // bond of its particle in one vector step: per lane the same operations in the same order as
-// gather_particle_force_with on bond_scale, the same bits. One at a time, the edges (6 % of
+// gather_particle_force_direct, the same bits. One at a time, the edges (6 % of
 // the particles at the paper's size) took a fifth of the stencil force's time, 8.6 of their
 // 20.6 ns per particle in for_each_bond's branches and index arithmetic (the log, 24
 // December).
@@ -26,10 +26,6 @@ namespace hf::simd4 {
 inline void stencil_edge_run(ParticleViewT<double> p, BondViewT<double> b, LatticeStencil st,
                              const WallsT<double>& w, BodyForceT<double> g, index_t q0,
                              index_t stride, index_t count) {
-  auto one = [&](index_t q) {
-    gather_particle_force_with(
-        p, b, st, [=](index_t e, index_t o) { return bond_scale(p, b, e, q, o); }, w, g, q);
-  };
   index_t k = 0;
   if (count >= 4) {
     std::ptrdiff_t e[6], o[6], de[6];  // particle q0's bonds; their index step per particle
@@ -76,7 +72,7 @@ inline void stencil_edge_run(ParticleViewT<double> p, BondViewT<double> b, Latti
       scatter(p.fy + q, ds, fy);
     }
   }
-  for (; k < count; ++k) one(q0 + k * stride);
+  for (; k < count; ++k) gather_particle_force_direct(p, b, st, w, g, q0 + k * stride);
 }
 
 }  // namespace hf::simd4
