@@ -281,6 +281,50 @@ TEST(LatticeForces, VectorMaxDotAndDirectionUpdateGiveTheScalarBits) {
 #endif
   }
 }
+
+// The per-bond passes in vectors (bond_lanes_simd4.hpp; what bond_forces and
+// bond_strength_ratio run in double) against bond_scale and bond_strength_ratio_at bond by
+// bond: the same bits in four and eight lanes, on ranges that start and end off a vector,
+// with broken bonds in tension and in compression, random strengths, and one bond whose ends
+// coincide (scale 0, not the division's 0 / 0). Bonds outside the range stay untouched.
+TEST(LatticeForces, VectorBondPassesGiveTheScalarBits) {
+  Lattice L = random_lattice(9);
+  auto& pp = L.particles;
+  pp.x[101] = pp.x[100], pp.y[101] = pp.y[100];
+  std::mt19937_64 g(10);
+  for (auto& f : L.bonds.strength) f = 0.5f + static_cast<float>(g() % 1000) * 1e-3f;
+  const auto p = L.particles.view();
+  const auto b = L.bonds.view();
+  index_t zero = -1, pulled = 0, pushed = 0;
+  for (index_t e = 0; e < b.n; ++e) {
+    if (b.i[e] == 100 && b.j[e] == 101) zero = e;
+    if (b.broken[e]) ++(bond_scale(p, b, e) == 0 ? pulled : pushed);
+  }
+  ASSERT_GE(zero, 0);
+  EXPECT_EQ(bond_scale(p, b, zero), 0.0);
+  EXPECT_GT(pulled, 10);
+  EXPECT_GT(pushed, 10);
+  auto bits = [](real v) { return std::bit_cast<std::uint64_t>(v); };
+  for (const auto& [lo, hi] : vector_test_ranges(b.n)) {
+    SCOPED_TRACE(testing::Message() << "range " << lo << " " << hi);
+    auto check = [&](auto lanes) {
+      constexpr int W = decltype(lanes)::value;
+      std::vector<real> scale(b.n, -7.0), ratio(b.n, -7.0);
+      simd4::bond_scales_range<W>(p, b, scale.data(), lo, hi);
+      simd4::strength_ratios_range<W>(p, b, ratio.data(), lo, hi);
+      for (index_t e = 0; e < b.n; ++e) {
+        const bool in = e >= lo && e < hi;
+        ASSERT_EQ(bits(scale[e]), bits(in ? bond_scale(p, b, e) : -7.0)) << W << " lanes, " << e;
+        ASSERT_EQ(bits(ratio[e]), bits(in ? bond_strength_ratio_at(p, b, e) : -7.0))
+            << W << " lanes, bond " << e;
+      }
+    };
+    check(std::integral_constant<int, 4>{});
+#if HF_SIMD8
+    check(std::integral_constant<int, 8>{});
+#endif
+  }
+}
 #endif
 
 TEST(LatticeForces, BrokenPairsRepelOnlyInCompression) {

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
+#include "hydrofrac/kernels/bond_lanes_simd4.hpp"
 #include "hydrofrac/kernels/csr_force_simd4.hpp"
 #include "hydrofrac/kernels/particle_force.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -35,31 +36,23 @@ void lattice_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, IncidenceView i
   });
 }
 
-// Tension / length of a spring of length len [N/m^2] (> 0 in tension, repulsion of broken
-// pairs included; 0 for coincident ends): the force on either end is this times the vector
-// to the other end.
-template <class T>
-inline T spring_scale(T len, T rest, T k, bool broken) {
-  const T f = bond_tension(len, rest, k, broken);
-  return len > T(0) ? f / len : T(0);
-}
-// spring_scale of bond e at the particles' stored positions. With its ends given, q and o
-// either way round (the same bits: a difference only changes sign), b.i and b.j are not read.
-template <class T>
-inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e, index_t q, index_t o) {
-  const T dx = p.x[o] - p.x[q], dy = p.y[o] - p.y[q];
-  return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
-}
-template <class T>
-inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
-  return bond_scale(p, b, e, b.i[e], b.j[e]);
-}
+// Bonds per work item of the per-bond passes (a multiple of every vector width).
+inline constexpr index_t bond_pass_rows = 1024;
 
 // Per-bond pass of the two-pass form: scale[e] = bond_scale(e). One value per bond: the
 // costly square root is taken once per bond, and the gather rebuilds the direction from
-// cached positions.
+// cached positions. In double where the target has AVX, W bonds at a time
+// (bond_lanes_simd4.hpp): the same bits.
 template <class Space, class T>
 void bond_forces(Space s, ParticleViewT<T> p, BondViewT<T> b, T* scale) {
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>) {
+    parallel_for_rows(s, Extent2{1, b.n}, bond_pass_rows, [=](index_t lo, index_t hi) {
+      simd4::bond_scales_range<simd4::widest_lanes>(p, b, scale, lo, hi);
+    });
+    return;
+  }
+#endif
   parallel_for(s, b.n, [=](index_t e) { scale[e] = bond_scale(p, b, e); });
 }
 
@@ -161,16 +154,19 @@ MaxDot<T> gather_bond_forces_max_dot(Space s, ParticleViewT<T> p, BondViewT<T> b
 }
 
 // Tension over strength of every bond: ratio[e] = tension / strength for intact bonds
-// (> 1: over strength), 0 for broken ones. Compressive springs have ratio <= 0.
+// (> 1: over strength), 0 for broken ones. Compressive springs have ratio <= 0. In vectors
+// as bond_forces: the same bits.
 template <class Space, class T>
 void bond_strength_ratio(Space s, ParticleViewT<T> p, BondViewT<T> b, T* ratio) {
-  parallel_for(s, b.n, [=](index_t e) {
-    if (b.broken[e]) { ratio[e] = T(0); return; }
-    const index_t i = b.i[e], j = b.j[e];
-    const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    const T len = std::sqrt(dx * dx + dy * dy);
-    ratio[e] = b.k[e] * (len - b.rest[e]) / b.strength[e];
-  });
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>) {
+    parallel_for_rows(s, Extent2{1, b.n}, bond_pass_rows, [=](index_t lo, index_t hi) {
+      simd4::strength_ratios_range<simd4::widest_lanes>(p, b, ratio, lo, hi);
+    });
+    return;
+  }
+#endif
+  parallel_for(s, b.n, [=](index_t e) { ratio[e] = bond_strength_ratio_at(p, b, e); });
 }
 
 // Largest Cartesian component of the stored net force over free (not fixed) particles [N/m].

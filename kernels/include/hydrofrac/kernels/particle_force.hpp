@@ -45,6 +45,37 @@ inline T bond_tension(T len, T rest, T k, bool broken) {
   return (!broken || stretch < T(0)) ? k * stretch : T(0);
 }
 
+// Tension / length of a spring of length len [N/m^2] (> 0 in tension, repulsion of broken
+// pairs included; 0 for coincident ends): the force on either end is this times the vector
+// to the other end.
+template <class T>
+inline T spring_scale(T len, T rest, T k, bool broken) {
+  const T f = bond_tension(len, rest, k, broken);
+  return len > T(0) ? f / len : T(0);
+}
+// spring_scale of bond e at the particles' stored positions. With its ends given, q and o
+// either way round (the same bits: a difference only changes sign), b.i and b.j are not read.
+template <class T>
+inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e, index_t q, index_t o) {
+  const T dx = p.x[o] - p.x[q], dy = p.y[o] - p.y[q];
+  return spring_scale(std::sqrt(dx * dx + dy * dy), b.rest[e], b.k[e], b.broken[e] != 0);
+}
+template <class T>
+inline T bond_scale(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
+  return bond_scale(p, b, e, b.i[e], b.j[e]);
+}
+
+// Tension over strength of bond e (> 1: over it; compressive springs <= 0), 0 if it is
+// broken: what the breaking step compares with 1.
+template <class T>
+inline T bond_strength_ratio_at(ParticleViewT<T> p, BondViewT<T> b, index_t e) {
+  if (b.broken[e]) return T(0);
+  const index_t i = b.i[e], j = b.j[e];
+  const T dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+  const T len = std::sqrt(dx * dx + dy * dy);
+  return b.k[e] * (len - b.rest[e]) / b.strength[e];
+}
+
 // Wall force on one particle at (x, y) with radius r (eq. 3); adds to (fx, fy) and to the
 // stiffness sums along x (kx) and y (ky).
 template <class T>
