@@ -1,11 +1,13 @@
 // The per-bond passes over any bond list (lattice_forces.hpp's bond_forces and
 // bond_strength_ratio) W bonds at a time in explicit vectors (simd4.hpp): the bonds' rest, k,
 // strength and broken flags are contiguous and load as vectors, the ends' positions lane by
-// lane (load_lanes: four scalar loads, not a hardware gather). The square roots and
+// lane (load_at: four scalar loads per four lanes, not a hardware gather). The square roots and
 // divisions, which held the scalar pass (one bond each, about 12 cycles a bond in cache on
 // the Zen 5 VM), then run W at a time. Per lane the scalar pass's operations in its order:
 // the same bits (test_lattice_kernels.cpp compares them).
 #pragma once
+#include <type_traits>
+
 #include "hydrofrac/kernels/particle_force.hpp"
 #include "hydrofrac/kernels/simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
@@ -14,34 +16,15 @@
 
 namespace hf::simd4 {
 
-// Lanes v[idx[0]], .., v[idx[W - 1]]: load_lanes on four indices at a time.
-template <class D>
-inline D load_at(const double* v, const index_t* idx) {
-  if constexpr (lanes<D> == 4) {
-    const index_t i[4] = {opaque(idx[0]), opaque(idx[1]), opaque(idx[2]), opaque(idx[3])};
-    return load_lanes(v, i);
-  } else {
-    static_assert(lanes<D> == 8);
-#if HF_SIMD8
-    return concat(load_at<d4>(v, idx), load_at<d4>(v, idx + 4));
-#endif
-  }
-}
-
-// W floats from p, each widened to double (exactly, as the scalar code's promotion).
+// As many floats as D has lanes.
+using f4 = float __attribute__((vector_size(16)));
+using f8 = float __attribute__((vector_size(32)));
+// lanes<D> floats from p, each widened to double (exactly, as the scalar code's promotion).
 template <class D>
 inline D load_widened(const float* p) {
-  if constexpr (lanes<D> == 4) {
-    using F = float __attribute__((vector_size(16)));
-    F v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return __builtin_convertvector(v, D);
-  } else {
-    using F = float __attribute__((vector_size(32)));
-    F v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return __builtin_convertvector(v, D);
-  }
+  std::conditional_t<lanes<D> == 4, f4, f8> v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return __builtin_convertvector(v, D);
 }
 
 // Bonds e .. e + W - 1: the vector from end i to end j, and its length (bond_scale's, at
@@ -83,8 +66,9 @@ inline void strength_ratios_range(ParticleViewT<double> p, BondViewT<double> b, 
   index_t e = lo;
   for (; e + W <= hi; e += W) {
     const BondGeometry<D> g = bond_geometry<D>(p, b, e);
-    const D r = load<D>(b.k + e) * (g.len - load<D>(b.rest + e)) / load_widened<D>(b.strength + e);
-    store(ratio + e, any_byte<W>(b.broken + e) ? (nonzero_bytes<D>(b.broken + e) ? D{} : r) : r);
+    D r = load<D>(b.k + e) * (g.len - load<D>(b.rest + e)) / load_widened<D>(b.strength + e);
+    if (any_byte<W>(b.broken + e)) r = nonzero_bytes<D>(b.broken + e) ? D{} : r;
+    store(ratio + e, r);
   }
   for (; e < hi; ++e) ratio[e] = bond_strength_ratio_at(p, b, e);
 }

@@ -247,6 +247,21 @@ inline d8 gather<d8>(const double* p, std::ptrdiff_t stride) {
   return concat(gather<d4>(p, stride), gather<d4>(p + 4 * stride, stride));
 }
 #endif
+// Lanes v[idx[0]], .., v[idx[W - 1]] of any width: load_lanes on four indices at a time
+// (eight lanes as two halves joined, as gather<d8>).
+template <class D>
+inline D load_at(const double* v, const index_t* idx) {
+  if constexpr (lanes<D> == 4) {
+    const index_t i[4] = {opaque(idx[0]), opaque(idx[1]), opaque(idx[2]), opaque(idx[3])};
+    return load_lanes(v, i);
+  } else {
+    static_assert(lanes<D> == 8);
+#if HF_SIMD8
+    return concat(load_at<d4>(v, idx), load_at<d4>(v, idx + 4));
+#endif
+  }
+}
+
 template <class D>
 inline void scatter(double* p, std::ptrdiff_t stride, D v) {
   for (int l = 0; l < lanes<D>; ++l) p[l * stride] = v[l];
