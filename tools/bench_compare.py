@@ -2,7 +2,7 @@
 """Run hydrofrac's Google Benchmark suites, compare every benchmark with bench/baseline.json
 and check the performance targets of the performance issue on figures from this one run.
 
-    tools/bench_compare.py                 # quick set (~10 min on two cores), compare, check
+    tools/bench_compare.py                 # quick set (~20 min on two cores), compare, check
     tools/bench_compare.py --all           # also the long cases (sor at nx = 316, 10^6
                                            # particle time to solution, full scene run)
     tools/bench_compare.py --filter lattice_forces
