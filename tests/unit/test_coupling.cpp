@@ -233,11 +233,15 @@ TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
     out.insert(out.end(), L.particles.fext_y.begin(), L.particles.fext_y.end());
     return out;
   };
-  const auto a = run(Serial{}, 1), b = run(eager(), 1), c = run(eager(), 2);
+  // d: the default serial thresholds on two threads (each pass parallel or not by its size)
+  const auto a = run(Serial{}, 1), b = run(eager(), 1), c = run(eager(), 2),
+             d = run(Threads{}, 2);
   ASSERT_EQ(a.size(), c.size());
+  ASSERT_EQ(a.size(), d.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(b[k])) << k;
     ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(c[k])) << k;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(d[k])) << k;
   }
 }
 

@@ -290,8 +290,11 @@ void deposit_particles(Space s, ParticleViewT<T> p, GridViewT<T> g, CellBinsView
   const T inv_dt = velocity ? T(1) / prm.dt : T(0);
   const index_t capacity = max_cell_row_count(bins);
   slots = std::max<index_t>(1, std::min(slots, ny));
+  // Its work is a pass over the particles (packing) and one over the nodes: the serial
+  // threshold counts both (at the paper's 11 500 particles on 51^2 nodes it ran serially
+  // when it counted the nodes alone).
   if constexpr (std::is_same_v<Space, Threads>)
-    s.min_parallel = static_cast<long long>(nx) * ny >= s.min_parallel ? 0 : slots + 1;
+    s.min_parallel = static_cast<long long>(nx) * ny + p.n >= s.min_parallel ? 0 : slots + 1;
   parallel_for(s, slots, [=](index_t item) {
     const index_t j0 = part_begin(ny, slots, item), j1 = part_begin(ny, slots, item + 1);
     T* values = scratch.values + std::ptrdiff_t{10} * capacity * item;
