@@ -216,9 +216,9 @@ TEST(Coupling, RefusesBadParameters) {
 }
 
 TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
-  auto run = [](auto space, int threads) {
+  auto run = [](auto space, int threads, index_t nx) {
     ThreadCountGuard guard(threads);
-    Lattice L = lattice_in_box(200, 1.0, 1.0);
+    Lattice L = lattice_in_box(nx, 1.0, 1.0);
     std::mt19937_64 rng(11);
     std::normal_distribution<real> d(0.0, 0.2 * L.spec.spacing);
     for (index_t q = 0; q < L.particles.size(); ++q) L.particles.x[q] += d(rng);
@@ -233,15 +233,19 @@ TEST(Coupling, BitIdenticalOnEverySpaceAndThreadCount) {
     out.insert(out.end(), L.particles.fext_y.begin(), L.particles.fext_y.end());
     return out;
   };
-  // d: the default serial thresholds on two threads (each pass parallel or not by its size)
-  const auto a = run(Serial{}, 1), b = run(eager(), 1), c = run(eager(), 2),
-             d = run(Threads{}, 2);
-  ASSERT_EQ(a.size(), c.size());
-  ASSERT_EQ(a.size(), d.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(b[k])) << k;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(c[k])) << k;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(d[k])) << k;
+  // nx = 100: the paper's 11 500 particles on 51^2 nodes; d: the default serial thresholds on
+  // two threads (each pass parallel or not by its size)
+  for (const index_t nx : {100, 200}) {
+    SCOPED_TRACE(testing::Message() << "nx " << nx);
+    const auto a = run(Serial{}, 1, nx), b = run(eager(), 1, nx), c = run(eager(), 2, nx),
+               d = run(Threads{}, 2, nx);
+    ASSERT_EQ(a.size(), c.size());
+    ASSERT_EQ(a.size(), d.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(b[k])) << k;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(c[k])) << k;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a[k]), std::bit_cast<std::uint64_t>(d[k])) << k;
+    }
   }
 }
 
