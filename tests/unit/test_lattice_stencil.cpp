@@ -250,8 +250,8 @@ TEST(LatticeStencil, SameBitsAsTheTwoPassCsrForm) {
   // reduction blocks (2048 particles), in parallel on two threads
   const index_t sizes[][2] = {{2, 2},  {2, 5},   {3, 4},   {4, 6},   {7, 2},    {5, 3},
                               {5, 4},  {6, 5},   {9, 8},   {10, 7},  {31, 40},  {64, 65},
-                              {97, 50}, {300, 19}, {2100, 5}};
-  static_assert(2 * stencil_tile + 4 < 2100 && stencil_rows < 40);  // three tiles, one short
+                              {97, 50}, {300, 19}, {8300, 5}};
+  static_assert(2 * stencil_tile + 4 < 8300 && stencil_rows < 40);  // three tiles, one short
   std::uint64_t seed = 1;
   for (const auto& nxy : sizes) {
     SCOPED_TRACE(testing::Message() << "nx " << nxy[0] << ", ny " << nxy[1]);

@@ -62,38 +62,46 @@ inline LatticeStencil find_lattice_stencil(const index_t* bi, const index_t* bj,
   return {};
 }
 
-// Columns per tile and rows per work item of stencil_forces (its scratch: 9 tile-sized
-// arrays on the stack, 74 KB in double; each work item recomputes the up bonds of the row
-// below it). Every row of a tile starts its streams and its scalar ends afresh: 1024 columns
-// against 256 made the whole stencil force 1.08-1.10x faster at 1.16e6 particles and 1.05x at
-// 1.16e7 (one binary, paired, 21 December; 512: about half of that, 2048: no more).
-inline constexpr index_t stencil_tile = 1024;
+// Columns per tile and rows per work item of stencil_forces (its scratch: 6 tile-sized
+// arrays on the stack, 197 KB in double, and stencil_own_scales' 12 KB; each work item
+// recomputes the up bonds of the row below it). Every row of a tile starts its streams and
+// its scalar ends afresh, so a tile spans a whole row up to 4096 columns (1.16e7 particles,
+// nx = 3162, in one tile rather than 1024 + 1024 + 1024 + 86 columns: the stencil force
+// 1.09-1.12x, the cg iteration on the stencil 1.14-1.15x, paired, 24 December; 2048 columns
+// 1.03-1.10x; four even tiles of 790 0.87-0.94x; 1024 against 256 had made it 1.08-1.10x at
+// 1.16e6 and 1.05x at 1.16e7 on 21 December).
+inline constexpr index_t stencil_tile = 4096;
 inline constexpr index_t stencil_rows = 16;
 
 // Scales of row r's own bonds (r <= ny - 2) of particles c0 .. c0 + m - 1 (1 <= c0,
-// c0 + m <= nx - 1, m <= stencil_tile + 2): to E (se), to the up neighbours (i - 1 + s) (sa)
-// and (i + s) (sb). bf is scratch: the bonds' broken flags as T, so that the byte-wide flags
-// do not set the vector length (64 lanes would leave long scalar remainders).
+// c0 + m <= nx - 1): to E (se), to the up neighbours (i - 1 + s) (sa) and (i + s) (sb), in
+// chunks of 512 particles. bf: the chunk's broken flags as T, so that the byte-wide flags do
+// not set the vector length (64 lanes would leave long scalar remainders).
 template <class T>
 inline void stencil_own_scales(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st, index_t r,
-                               index_t c0, index_t m, T* bf, T* se, T* sa, T* sb) {
+                               index_t c0, index_t m, T* se, T* sa, T* sb) {
+  constexpr index_t chunk = 512;
   const index_t nx = st.nx, s = row_shift(st, r), row = r * nx;
-  const index_t e0 = own_bond(st, c0, r, 0);
   const T* x = p.x;
   const T* y = p.y;
   const T* rest = b.rest;
   const T* k = b.k;
-  for (index_t c = 0; c < 3 * m; ++c) bf[c] = b.broken[e0 + c] ? T(1) : T(0);
-  auto scale = [=](index_t q, index_t o, index_t e) {
-    const T dx = x[o] - x[q], dy = y[o] - y[q];
-    return spring_scale(std::sqrt(dx * dx + dy * dy), rest[e0 + e], k[e0 + e], bf[e] != T(0));
-  };
+  T bf[3 * chunk];
+  for (index_t a = 0; a < m; a += chunk) {
+    const index_t mc = std::min(chunk, m - a), e0 = own_bond(st, c0 + a, r, 0);
+    for (index_t c = 0; c < 3 * mc; ++c) bf[c] = b.broken[e0 + c] ? T(1) : T(0);
+    auto scale = [=, &bf](index_t q, index_t o, index_t e) {
+      const T dx = x[o] - x[q], dy = y[o] - y[q];
+      return spring_scale(std::sqrt(dx * dx + dy * dy), rest[e0 + e], k[e0 + e],
+                          bf[e] != T(0));
+    };
 #pragma omp simd
-  for (index_t c = 0; c < m; ++c) {
-    const index_t q = row + c0 + c;
-    se[c] = scale(q, q + 1, 3 * c);
-    sa[c] = scale(q, q + nx - 1 + s, 3 * c + 1);
-    sb[c] = scale(q, q + nx + s, 3 * c + 2);
+    for (index_t c = 0; c < mc; ++c) {
+      const index_t q = row + c0 + a + c;
+      se[a + c] = scale(q, q + 1, 3 * c);
+      sa[a + c] = scale(q, q + nx - 1 + s, 3 * c + 1);
+      sb[a + c] = scale(q, q + nx + s, 3 * c + 2);
+    }
   }
 }
 
@@ -138,7 +146,7 @@ template <int lanes, class T>
 inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStencil st,
                                 const WallsT<T>& w, BodyForceT<T> g, index_t j0, index_t j1) {
   constexpr index_t n = stencil_tile + 2;
-  T bf[3 * n], tile[2][3][n];  // per row: the scales to E, up (i - 1 + s), up (i + s)
+  T tile[2][3][n];  // per row: the scales to E, up (i - 1 + s), up (i + s)
   for (index_t t0 = 2; t0 < st.nx - 2; t0 += stencil_tile) {
     const index_t t1 = std::min(st.nx - 2, t0 + stencil_tile);
     const index_t c0 = t0 - 1, m = t1 - t0 + 2;  // particles c0 .. t1 of each row
@@ -158,7 +166,7 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
         const index_t nb = (m - 2) / W;
         if (nb > 0) {
           const index_t s = row_shift(st, r), e1 = own_bond(st, c0 + 1, r, 0);
-          stencil_own_scales(p, b, st, r, c0, 1, bf, se, sa, sb);
+          stencil_own_scales(p, b, st, r, c0, 1, se, sa, sb);
           auto blocks = [&](auto with_forces) {
             simd4::stencil_row_blocks<D, with_forces(), n>(p, b, st.nx, s, r * st.nx + c0, e1,
                                                            nb, w, g, tile[below][0],
@@ -173,8 +181,7 @@ inline void stencil_bulk_forces(ParticleViewT<T> p, BondViewT<T> b, LatticeStenc
       }
 #endif
       if (done < m)
-        stencil_own_scales(p, b, st, r, c0 + done, m - done, bf, se + done, sa + done,
-                           sb + done);
+        stencil_own_scales(p, b, st, r, c0 + done, m - done, se + done, sa + done, sb + done);
       if (!forces) return;
       const index_t off = done > 0 ? done - 1 : 0;  // the first column still to gather: t0 + off
       stencil_gather(p, st, w, g, r, t0 + off, t1, tile[below][1] + off, tile[below][2] + off,
