@@ -66,10 +66,10 @@ inline LatticeStencil find_lattice_stencil(const index_t* bi, const index_t* bj,
 // arrays on the stack, 197 KB in double, and stencil_own_scales' 12 KB; each work item
 // recomputes the up bonds of the row below it). Every row of a tile starts its streams and
 // its scalar ends afresh, so a tile spans a whole row up to 4096 columns (1.16e7 particles,
-// nx = 3162, in one tile rather than 1024 + 1024 + 1024 + 86 columns: the stencil force
-// 1.09-1.12x, the cg iteration on the stencil 1.14-1.15x, paired, 24 December; 2048 columns
-// 1.03-1.10x; four even tiles of 790 0.87-0.94x; 1024 against 256 had made it 1.08-1.10x at
-// 1.16e6 and 1.05x at 1.16e7 on 21 December).
+// nx = 3162, in one tile rather than 1024 + 1024 + 1024 + 86 columns: the cg iteration on
+// the stencil 1.08-1.18x, the stencil force alone 1.00-1.12x, the sets disagreeing; paired, 24
+// December; 2048 columns 1.03-1.10x; four even tiles of 790 0.87-0.94x; 1024 against 256 had
+// made it 1.08-1.10x at 1.16e6 and 1.05x at 1.16e7 on 21 December).
 inline constexpr index_t stencil_tile = 4096;
 inline constexpr index_t stencil_rows = 16;
 
