@@ -289,7 +289,10 @@ inline AdiEntries<T> adi_entries(const AdiSweepT<T>& s, std::ptrdiff_t n, T held
   }
   const T hr = s.h * s.rc[n];
   const bool held = s.fixed[n] != 0;
-  const T rh = held ? held_value : p + m.fac * hr * across + s.hs * s.src[n];
+  // Formed whether held or not: GCC 12 does not vectorise a loop that reads m.fac or s.hs
+  // only where a lane is not held (a masked load from one address; the y sweep ran scalar).
+  const T free_rh = p + m.fac * hr * across + s.hs * s.src[n];
+  const T rh = held ? held_value : free_rh;
   const T te = Last ? T(0) : ta[n];
   T tw = T(0);
   if constexpr (!First) tw = ta[n - wofs];
@@ -321,7 +324,11 @@ inline void adi_eliminate(const AdiEntries<T>& a, T gp_prev, T dp, T& c, T& gp, 
 // rows length-1 .. m+1 from the last row up (Up = true), each from the entries of
 // adi_entries, the upward one with the roles of aw and ae swapped. Then row m from both
 // eliminated neighbours (meet), then the back substitution outwards from it (substitute).
-// Rows walked upwards run along the row backwards (along_row).
+// The elimination runs along each row forwards in both directions: backwards (along_row<true>)
+// GCC 12 does not vectorise it (the held flags are bytes among doubles: "multiple types with
+// negative step"); scalar, the upper half took 1.11-1.19x as long at 1024^2 and 0.90-1.15x
+// at 4096^2 (24 December). The back substitution, doubles only, runs the rows walked upwards
+// backwards (along_row).
 // With m = length - 1 there are no rows below m: the plain Thomas order. cw holds the
 // eliminated coefficient c[k*nw + w] of each row (towards row m) and, after them, the two
 // ends' e/pivot of each line (nw values each); the eliminated right-hand side is kept in
@@ -359,7 +366,7 @@ struct AdjacentLines {
       if constexpr (Up) a = {a.rh, a.aw, a.ae};
       adi_eliminate<First>(a, First ? T(0) : g[w], First ? T(0) : dprev[w], ck[w], g[w], d[w]);
     };
-    along_row<Up>(nw, step);
+    along_row<false>(nw, step);
   }
   void eliminate(bool up, index_t mr) const { eliminate_towards(*this, up, mr, s.length); }
   // Row mr from the rows eliminated above and below it, its solution into p_out.
