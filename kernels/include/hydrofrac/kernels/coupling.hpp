@@ -356,23 +356,41 @@ void pressure_gradient(Space s, GridViewT<T> g, T* gx, T* gy) {
 // Summed over particles it is -sum_k grad P_k A_k, the quadrature of -integral grad P dA.
 template <class Space, class T>
 void seepage_force(Space s, ParticleViewT<T> p, GridViewT<T> g, const T* gx, const T* gy) {
-  const index_t nx = g.nx, ny = g.ny;
+  const index_t nx = g.nx, ny = g.ny, n = p.n;
   const T dx = g.dx, x0 = g.x0, y0 = g.y0;
-  const T* n = g.number_density;
-  parallel_for(s, p.n, [=](index_t q) {
-    const auto cp = cell_position(p.x[q], p.y[q], nx, ny, dx, x0, y0);
-    T fx = 0, fy = 0;
-    for (index_t dj = 0; dj < 2; ++dj) {
-      for (index_t di = 0; di < 2; ++di) {
-        const index_t o = (cp.cj + dj) * nx + cp.ci + di;
-        if (!(n[o] > 0)) continue;
-        const T w = tent_weight(cp.fx, cp.fy, di, dj) / n[o];
-        fx -= w * gx[o];
-        fy -= w * gy[o];
+  // Blocks of particles, each one vectorised loop (the four nodes' values are gathered; a
+  // node with n = 0 is masked, not skipped): the same operations per particle in the same
+  // order as one particle at a time. As a loop over single particles GCC left it scalar,
+  // four divisions a particle.
+  constexpr index_t block = 512;
+  const index_t blocks = (n + block - 1) / block;
+  if constexpr (std::is_same_v<Space, Threads>)
+    s.min_parallel = n >= s.min_parallel ? 0 : blocks + 1;
+  parallel_for(s, blocks, [=](index_t b) {
+    const T* __restrict x = p.x;
+    const T* __restrict y = p.y;
+    const T* __restrict nd = g.number_density;
+    const T* __restrict grad_x = gx;
+    const T* __restrict grad_y = gy;
+    T* __restrict fext_x = p.fext_x;
+    T* __restrict fext_y = p.fext_y;
+    const index_t q1 = std::min(n, (b + 1) * block);
+#pragma omp simd
+    for (index_t q = b * block; q < q1; ++q) {
+      const auto cp = cell_position(x[q], y[q], nx, ny, dx, x0, y0);
+      T fx = 0, fy = 0;
+      for (index_t dj = 0; dj < 2; ++dj) {
+        for (index_t di = 0; di < 2; ++di) {
+          const index_t o = (cp.cj + dj) * nx + cp.ci + di;
+          const T w = tent_weight(cp.fx, cp.fy, di, dj) / nd[o];
+          const bool wet = nd[o] > 0;
+          fx = wet ? fx - w * grad_x[o] : fx;
+          fy = wet ? fy - w * grad_y[o] : fy;
+        }
       }
+      fext_x[q] = fx;
+      fext_y[q] = fy;
     }
-    p.fext_x[q] = fx;
-    p.fext_y[q] = fy;
   });
 }
 
