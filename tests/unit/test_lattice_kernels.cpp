@@ -282,6 +282,56 @@ TEST(LatticeForces, VectorMaxDotAndDirectionUpdateGiveTheScalarBits) {
   }
 }
 
+// The stress sums in vectors (simd4::stress_means_range, what stress_invariant_sums runs in
+// double) against particle_stress_means folded particle by particle: the same sums, bit for
+// bit, with and without walls, with broken bonds in tension and in compression and one bond
+// whose ends coincide, on ranges that start and end off a vector; and stress_invariant_sums
+// on one and two threads against the stored field's invariants summed in the same blocks.
+TEST(LatticeStress, VectorStressSumsGiveTheScalarBits) {
+  Lattice L = random_lattice(11);
+  auto& pp = L.particles;
+  pp.x[201] = pp.x[200], pp.y[201] = pp.y[200];
+  const auto p = L.particles.view();
+  const auto b = L.bonds.view();
+  const auto inc = L.bonds.incidence();
+  const real area = 0.5 * kSqrt3, inv_area = 1 / area;
+  auto bits = [](real v) { return std::bit_cast<std::uint64_t>(v); };
+  for (const Walls& w : {Walls{}, test_walls()}) {
+    for (const auto& [lo, hi] : vector_test_ranges(p.n)) {
+      SCOPED_TRACE(testing::Message() << "walls " << w.active << ", range " << lo << " " << hi);
+      StressMeans<real> ref{};
+      for (index_t q = lo; q < hi; ++q) {
+        const auto v = particle_stress_means(p, b, inc, w, inv_area, q);
+        ref = q == lo ? v : StressMeansPlus{}(ref, v);
+      }
+      const auto got = simd4::stress_means_range(p, b, inc, w, inv_area, lo, hi);
+      EXPECT_EQ(bits(got.mean), bits(ref.mean));
+      EXPECT_EQ(bits(got.differential), bits(ref.differential));
+    }
+    StressField st;
+    for (auto* v : {&st.sxx, &st.syy, &st.sxy, &st.mean, &st.differential, &st.angle})
+      v->resize(p.n);
+    particle_stress(Serial{}, p, b, inc, w, area, st.view());
+    stress_invariants(Serial{}, st.view(), st.mean.data(), st.differential.data(),
+                      st.angle.data());
+    StressMeans<real> field{};
+    for (index_t lo = 0; lo < p.n; lo += reduce_block) {
+      StressMeans<real> block{st.mean[lo], st.differential[lo]};
+      for (index_t q = lo + 1; q < std::min(p.n, lo + reduce_block); ++q)
+        block = StressMeansPlus{}(block, StressMeans<real>{st.mean[q], st.differential[q]});
+      field = StressMeansPlus{}(field, block);
+    }
+    EXPECT_NE(field.differential, 0.0);
+    for (int t : {1, 2}) {
+      set_thread_count(t);
+      const auto sums = stress_invariant_sums(Threads{0}, p, b, inc, w, area);
+      EXPECT_EQ(bits(sums.mean), bits(field.mean)) << t << " threads";
+      EXPECT_EQ(bits(sums.differential), bits(field.differential)) << t << " threads";
+    }
+    set_thread_count(0);
+  }
+}
+
 // The per-bond passes in vectors (bond_lanes_simd4.hpp; what bond_forces and
 // bond_strength_ratio run in double) against bond_scale and bond_strength_ratio_at bond by
 // bond: the same bits in four and eight lanes, on ranges that start and end off a vector,

@@ -26,13 +26,12 @@ struct Force4 {
   d4 fx{}, fy{}, kx{}, ky{};
 };
 
-// particle_force_at for the four particles q[0 .. 3] at (xq, yq) (xq[l] = p.x[q[l]]), whose
-// radii are r, and external forces ex, ey (zero when p has none).
-[[gnu::always_inline]] inline Force4 csr_force4(const ParticleViewT<double>& p,
-                                                const BondViewT<double>& b, IncidenceView inc,
-                                                const WallsT<double>& w, BodyForceT<double> g,
-                                                const index_t (&q)[4], d4 xq, d4 yq, d4 r,
-                                                d4 ex, d4 ey) {
+// bond(e, o, active) for the incidences of the four particles q[0 .. 3] in CSR order, the
+// t-th call for each lane's t-th bond e[l] to its other end o[l]; `active`: the lanes that
+// have one (the others pass bond 0 with themselves as the other end, so dx = dy = 0 there).
+template <class F>
+[[gnu::always_inline]] inline void for_incidences4(const BondViewT<double>& b, IncidenceView inc,
+                                                   const index_t (&q)[4], F&& bond) {
   index_t c0[4], deg[4];
 #pragma GCC unroll 4
   for (int l = 0; l < 4; ++l) {
@@ -41,30 +40,6 @@ struct Force4 {
   }
   const index_t dmin = std::min(std::min(deg[0], deg[1]), std::min(deg[2], deg[3]));
   const index_t dmax = std::max(std::max(deg[0], deg[1]), std::max(deg[2], deg[3]));
-  d4 fx{}, fy{}, ks{};
-  // Incidence t of each lane, bond e[l] to o[l]; `active`: the lanes that have one (the
-  // others read bond 0 with themselves as the other end, so dx = dy = 0 and only ks needs the
-  // mask).
-  auto spring = [&](const index_t (&e)[4], const index_t (&o)[4], m4 active)
-                    __attribute__((always_inline)) {
-    const d4 dx = load_lanes(p.x, o) - xq, dy = load_lanes(p.y, o) - yq;
-    const d4 rest = load_lanes(b.rest, e), k = load_lanes(b.k, e);
-    const d4 len = simd4::sqrt(dx * dx + dy * dy);
-    const d4 stretch = len - rest;
-    d4 f = k * stretch;  // bond_tension
-    m4 acting = active;
-    if (b.broken[e[0]] | b.broken[e[1]] | b.broken[e[2]] | b.broken[e[3]]) {
-      const m4 broken = {b.broken[e[0]] ? -1 : 0, b.broken[e[1]] ? -1 : 0,
-                         b.broken[e[2]] ? -1 : 0, b.broken[e[3]] ? -1 : 0};
-      f = (broken & ~(stretch < d4{})) ? d4{} : f;
-      acting &= ~broken | (len < rest);
-    }
-    ks = acting ? ks + k : ks;
-    const m4 apart = len > d4{};
-    const d4 sc = f / len;
-    fx = apart ? fx + sc * dx : fx;
-    fy = apart ? fy + sc * dy : fy;
-  };
   constexpr int dcap = 8;  // the incidences whose ends are read ahead of the arithmetic
   if (dmin == dmax && dmax <= dcap) {
     // all ends first, so that their loads do not wait behind the arithmetic
@@ -75,7 +50,7 @@ struct Force4 {
         e[t][l] = opaque(inc.bond[c0[l] + t]);
         o[t][l] = opaque(other_end(b, e[t][l], q[l]));
       }
-    for (index_t t = 0; t < dmax; ++t) spring(e[t], o[t], ~m4{});
+    for (index_t t = 0; t < dmax; ++t) bond(e[t], o[t], ~m4{});
   } else {
     for (index_t t = 0; t < dmax; ++t) {
       index_t e[4], o[4];
@@ -87,9 +62,45 @@ struct Force4 {
         o[l] = has ? opaque(other_end(b, e[l], q[l])) : q[l];
         active[l] = has ? -1 : 0;
       }
-      spring(e, o, active);
+      bond(e, o, active);
     }
   }
+}
+
+// Lanes of the bonds e[0 .. 3] whose broken flag is set (none: all zero).
+[[gnu::always_inline]] inline m4 broken_lanes(const BondViewT<double>& b, const index_t (&e)[4]) {
+  return m4{b.broken[e[0]] ? -1 : 0, b.broken[e[1]] ? -1 : 0, b.broken[e[2]] ? -1 : 0,
+            b.broken[e[3]] ? -1 : 0};
+}
+
+// particle_force_at for the four particles q[0 .. 3] at (xq, yq) (xq[l] = p.x[q[l]]), whose
+// radii are r, and external forces ex, ey (zero when p has none).
+[[gnu::always_inline]] inline Force4 csr_force4(const ParticleViewT<double>& p,
+                                                const BondViewT<double>& b, IncidenceView inc,
+                                                const WallsT<double>& w, BodyForceT<double> g,
+                                                const index_t (&q)[4], d4 xq, d4 yq, d4 r,
+                                                d4 ex, d4 ey) {
+  d4 fx{}, fy{}, ks{};
+  // (inactive lanes: dx = dy = 0, so only ks needs the mask)
+  for_incidences4(b, inc, q, [&](const index_t (&e)[4], const index_t (&o)[4], m4 active)
+                                 __attribute__((always_inline)) {
+    const d4 dx = load_lanes(p.x, o) - xq, dy = load_lanes(p.y, o) - yq;
+    const d4 rest = load_lanes(b.rest, e), k = load_lanes(b.k, e);
+    const d4 len = simd4::sqrt(dx * dx + dy * dy);
+    const d4 stretch = len - rest;
+    d4 f = k * stretch;  // bond_tension
+    m4 acting = active;
+    if (b.broken[e[0]] | b.broken[e[1]] | b.broken[e[2]] | b.broken[e[3]]) {
+      const m4 broken = broken_lanes(b, e);
+      f = (broken & ~(stretch < d4{})) ? d4{} : f;
+      acting &= ~broken | (len < rest);
+    }
+    ks = acting ? ks + k : ks;
+    const m4 apart = len > d4{};
+    const d4 sc = f / len;
+    fx = apart ? fx + sc * dx : fx;
+    fy = apart ? fy + sc * dy : fy;
+  });
   // finish_particle_force in lanes
   Force4 out{fx, fy, ks, ks};
   if (w.active) add_wall_force_lanes(w, xq, yq, r, out.fx, out.fy, &out.kx, &out.ky);

@@ -5,9 +5,13 @@
 // of it: this is the effective, solid-skeleton stress. Units [Pa] per unit thickness l.
 #pragma once
 #include <cmath>
+#include <type_traits>
 
 #include "hydrofrac/exec/parallel.hpp"
+#include "hydrofrac/kernels/csr_force_simd4.hpp"
 #include "hydrofrac/kernels/lattice_forces.hpp"
+#include "hydrofrac/kernels/simd4.hpp"
+#include "hydrofrac/kernels/wall_force_simd4.hpp"
 #include "hydrofrac/kernels/views.hpp"
 
 namespace hf {
@@ -86,24 +90,96 @@ template <class T>
 struct StressMeans {
   T mean = 0, differential = 0;
 };
+struct StressMeansPlus {
+  template <class T>
+  constexpr StressMeans<T> operator()(StressMeans<T> a, StressMeans<T> c) const {
+    return {a.mean + c.mean, a.differential + c.differential};
+  }
+};
+
+// Particle q's terms of those sums.
+template <class T>
+inline StressMeans<T> particle_stress_means(ParticleViewT<T> p, BondViewT<T> b,
+                                            IncidenceView inc, const WallsT<T>& w, T inv_area,
+                                            index_t q) {
+  const StressSum<T> t = particle_stress_sum(p, b, inc, w, q);
+  const PrincipalStress<T> ps =
+      principal_stress(t.xx * inv_area, t.yy * inv_area, t.xy * inv_area);
+  return {ps.mean, ps.differential};
+}
+
+#if HF_SIMD4
+namespace simd4 {
+// stress_invariant_sums' fold over particles lo .. hi - 1 (parallel_reduce's: the first
+// particle's terms joined in order with the others'), four particles at a time in lanes
+// (csr_force_simd4.hpp's incidence walk): per lane particle_stress_means' operations in its
+// order, then the lanes' terms joined one by one. The same bits (test_lattice_kernels.cpp);
+// scalar, each bond's root and division twice a particle, the sums took about a sixth of the
+// point-source step at the paper's size (24 December).
+inline StressMeans<double> stress_means_range(ParticleViewT<double> p, BondViewT<double> b,
+                                              IncidenceView inc, const WallsT<double>& w,
+                                              double inv_area, index_t lo, index_t hi) {
+  StressMeans<double> acc{};
+  index_t q = lo;
+  for (; q + 4 <= hi; q += 4) {
+    const index_t qs[4] = {q, q + 1, q + 2, q + 3};
+    const d4 xq = load(p.x + q), yq = load(p.y + q), r = load(p.radius + q);
+    d4 sxx{}, syy{}, sxy{};
+    for_incidences4(b, inc, qs, [&](const index_t (&e)[4], const index_t (&o)[4], m4)
+                                    __attribute__((always_inline)) {
+      const d4 dx = load_lanes(p.x, o) - xq, dy = load_lanes(p.y, o) - yq;
+      const d4 len = simd4::sqrt(dx * dx + dy * dy);
+      const d4 stretch = len - load_lanes(b.rest, e);
+      d4 f = load_lanes(b.k, e) * stretch;  // bond_tension
+      if (b.broken[e[0]] | b.broken[e[1]] | b.broken[e[2]] | b.broken[e[3]])
+        f = (broken_lanes(b, e) & ~(stretch < d4{})) ? d4{} : f;
+      const m4 apart = len > d4{};  // (inactive lanes: len = 0)
+      const d4 sc = splat_as<d4>(0.5) * f / len;
+      sxx = apart ? sxx + sc * dx * dx : sxx;
+      syy = apart ? syy + sc * dy * dy : syy;
+      sxy = apart ? sxy + sc * dx * dy : sxy;
+    });
+    d4 fx{}, fy{};
+    if (w.active) add_wall_force_lanes(w, xq, yq, r, fx, fy);
+    const d4 lx = fx > d4{} ? -r : (fx < d4{} ? r : d4{});
+    const d4 ly = fy > d4{} ? -r : (fy < d4{} ? r : d4{});
+    const d4 ia = splat_as<d4>(inv_area), half = splat_as<d4>(0.5);
+    const d4 xx = (sxx + lx * fx) * ia, yy = (syy + ly * fy) * ia, xy = sxy * ia;
+    const d4 h = half * (xx - yy);  // principal_stress
+    const d4 mean = half * (xx + yy);
+    const d4 differential = splat_as<d4>(2) * simd4::sqrt(h * h + xy * xy);
+    for (int l = 0; l < 4; ++l) {
+      const StressMeans<double> v{mean[l], differential[l]};
+      acc = q + l == lo ? v : StressMeansPlus{}(acc, v);
+    }
+  }
+  for (; q < hi; ++q) {
+    const StressMeans<double> v = particle_stress_means(p, b, inc, w, inv_area, q);
+    acc = q == lo ? v : StressMeansPlus{}(acc, v);
+  }
+  return acc;
+}
+}  // namespace simd4
+#endif
+
+// In double where the target has AVX, four particles at a time (simd4::stress_means_range):
+// the same bits.
 template <class Space, class T>
 StressMeans<T> stress_invariant_sums(Space s, ParticleViewT<T> p, BondViewT<T> b,
                                      IncidenceView inc, WallsT<T> w, T area) {
   const T inv_area = T(1) / area;
-  struct Plus {
-    StressMeans<T> operator()(StressMeans<T> a, StressMeans<T> c) const {
-      return {a.mean + c.mean, a.differential + c.differential};
-    }
-  };
+#if HF_SIMD4
+  if constexpr (std::is_same_v<T, double>)
+    return parallel_reduce_blocks(
+        s, p.n,
+        [=](index_t lo, index_t hi) {
+          return simd4::stress_means_range(p, b, inc, w, inv_area, lo, hi);
+        },
+        StressMeans<T>{}, StressMeansPlus{});
+#endif
   return parallel_reduce(
-      s, p.n,
-      [=](index_t q) {
-        const StressSum<T> t = particle_stress_sum(p, b, inc, w, q);
-        const PrincipalStress<T> ps =
-            principal_stress(t.xx * inv_area, t.yy * inv_area, t.xy * inv_area);
-        return StressMeans<T>{ps.mean, ps.differential};
-      },
-      StressMeans<T>{}, Plus{});
+      s, p.n, [=](index_t q) { return particle_stress_means(p, b, inc, w, inv_area, q); },
+      StressMeans<T>{}, StressMeansPlus{});
 }
 
 // Per-particle mean stress (s1 + s2)/2, differential stress s1 - s2 and s1 angle [rad].
