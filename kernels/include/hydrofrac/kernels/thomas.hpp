@@ -195,7 +195,9 @@ inline void thomas_group_simd4(index_t length, std::ptrdiff_t ls, const double* 
 // f(w) for w = 0 .. nw-1 (the lines of a row) in one vectorised loop, from the last line
 // where Backwards: rows walked upwards are walked backwards too, so that the arrays stream
 // downwards without a break (up the rows but forwards along each row, the streams broke at
-// every row: 1.2x slower, 24 December).
+// every row: Thomas y's upper half 0.80-0.82x as fast, 24 December). GCC 12 vectorises a
+// backward loop only over one element type: the ADI y sweep's elimination, which also reads
+// byte flags, walks forwards (pressure_adi.hpp).
 template <bool Backwards, class F>
 [[gnu::always_inline]] inline void along_row(index_t nw, F&& f) {
   if constexpr (Backwards) {
