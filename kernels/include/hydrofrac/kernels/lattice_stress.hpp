@@ -119,7 +119,7 @@ namespace simd4 {
 inline StressMeans<double> stress_means_range(ParticleViewT<double> p, BondViewT<double> b,
                                               IncidenceView inc, const WallsT<double>& w,
                                               double inv_area, index_t lo, index_t hi) {
-  StressMeans<double> acc{};
+  InOrderFold<StressMeans<double>, StressMeansPlus> sum;
   index_t q = lo;
   for (; q + 4 <= hi; q += 4) {
     const index_t qs[4] = {q, q + 1, q + 2, q + 3};
@@ -148,16 +148,10 @@ inline StressMeans<double> stress_means_range(ParticleViewT<double> p, BondViewT
     const d4 h = half * (xx - yy);  // principal_stress
     const d4 mean = half * (xx + yy);
     const d4 differential = splat_as<d4>(2) * simd4::sqrt(h * h + xy * xy);
-    for (int l = 0; l < 4; ++l) {
-      const StressMeans<double> v{mean[l], differential[l]};
-      acc = q + l == lo ? v : StressMeansPlus{}(acc, v);
-    }
+    sum.add_lanes(mean, differential);
   }
-  for (; q < hi; ++q) {
-    const StressMeans<double> v = particle_stress_means(p, b, inc, w, inv_area, q);
-    acc = q == lo ? v : StressMeansPlus{}(acc, v);
-  }
-  return acc;
+  for (; q < hi; ++q) sum.add(particle_stress_means(p, b, inc, w, inv_area, q));
+  return sum.acc;
 }
 }  // namespace simd4
 #endif
